@@ -1,0 +1,20 @@
+//! AlwaysSuccess and AlwaysFailure.
+
+use crate::leaf::{Ctx, Leaf};
+use crate::manifest::NodeManifest;
+use crate::registry::{Registry, RegistryError};
+use crate::status::{NodeResult, Status};
+
+/// Returns a fixed status.
+struct Always(Status);
+
+impl<W> Leaf<W> for Always {
+    fn on_start(&mut self, _cx: &mut Ctx<'_, W>) -> NodeResult {
+        Ok(self.0)
+    }
+}
+
+pub(super) fn register<W: 'static>(r: &mut Registry<W>) -> Result<(), RegistryError> {
+    r.register(NodeManifest::action("AlwaysSuccess", "Succeeds immediately."), |_| Ok(Always(Status::Success)))?;
+    r.register(NodeManifest::action("AlwaysFailure", "Fails immediately."), |_| Ok(Always(Status::Failure)))
+}

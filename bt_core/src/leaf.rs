@@ -1,0 +1,98 @@
+//! Leaves (actions and conditions) and the context they are ticked with.
+
+use std::time::Duration;
+
+use crate::blackboard::Blackboard;
+use crate::observer::Observer;
+use crate::ports::{Input, Output, Source};
+use crate::status::{Failure, NodeResult};
+use crate::tree::NodeId;
+use crate::value::PortValue;
+
+/// A leaf node's behaviour. `W` is the world the tree acts on (e.g. the robot's HAL).
+///
+/// Synchronous leaves implement only [`Leaf::on_start`] and return Success or Failure.
+/// Asynchronous (stateful) leaves, declared `async` in their manifest, may return Running;
+/// they are then ticked with [`Leaf::on_running`] until they finish or are halted.
+pub trait Leaf<W>: Send {
+    /// First tick after the node was idle.
+    fn on_start(&mut self, cx: &mut Ctx<'_, W>) -> NodeResult;
+    /// Following ticks while the node is Running; defaults to re-running `on_start`.
+    fn on_running(&mut self, cx: &mut Ctx<'_, W>) -> NodeResult {
+        self.on_start(cx)
+    }
+    /// The node was Running and is being halted: stop what it started.
+    fn on_halted(&mut self, _cx: &mut Ctx<'_, W>) {}
+}
+
+/// What a leaf sees while it is ticked: the world, its ports, the time.
+pub struct Ctx<'a, W> {
+    /// The world the tree acts on.
+    pub world: &'a mut W,
+    pub(crate) bb: &'a mut Blackboard,
+    pub(crate) now: Duration,
+    pub(crate) node: NodeId,
+    pub(crate) path: &'a str,
+    pub(crate) observers: &'a mut [Box<dyn Observer>],
+}
+
+impl<W> Ctx<'_, W> {
+    /// Tree time of this tick (from the injected clock).
+    #[inline]
+    pub fn now(&self) -> Duration {
+        self.now
+    }
+
+    /// Path of the node being ticked.
+    pub fn path(&self) -> &str {
+        self.path
+    }
+
+    /// Id of the node being ticked.
+    pub fn node(&self) -> NodeId {
+        self.node
+    }
+
+    /// Read an input port; an unset port or an empty or mistyped key is a failure naming both.
+    #[inline]
+    pub fn get<T: PortValue + Clone>(&self, port: &Input<T>) -> Result<T, Failure> {
+        match &port.source {
+            Source::Literal(v) => Ok(v.clone()),
+            Source::Slot(s) => self.bb.read(*s).map_err(|e| port_failure(port.name, e)),
+            Source::Unset => Err(Failure::new("port", format!("port '{}' is not set", port.name))),
+        }
+    }
+
+    /// Read an optional input port: `None` when the tree file left it unset.
+    pub fn try_get<T: PortValue + Clone>(&self, port: &Input<T>) -> Result<Option<T>, Failure> {
+        match port.source {
+            Source::Unset => Ok(None),
+            _ => self.get(port).map(Some),
+        }
+    }
+
+    /// Write an output port (no-op when it is not connected).
+    #[inline]
+    pub fn set<T: PortValue>(&mut self, port: &Output<T>, value: T) -> Result<(), Failure> {
+        match port.slot {
+            Some(s) => self.bb.write(s, value.into_value()).map_err(|e| port_failure(port.name, e)),
+            None => Ok(()),
+        }
+    }
+
+    /// The whole blackboard, read-only.
+    pub fn blackboard(&self) -> &Blackboard {
+        self.bb
+    }
+
+    /// Send a log line to the tree's observers.
+    pub fn log(&mut self, message: &str) {
+        for o in self.observers.iter_mut() {
+            o.on_log(self.now, self.node, self.path, message);
+        }
+    }
+}
+
+fn port_failure(port: &str, e: crate::blackboard::BlackboardError) -> Failure {
+    Failure::new("blackboard", format!("port '{port}': {e}"))
+}

@@ -1,0 +1,33 @@
+//! `bt_core`: a generic behaviour-tree engine with typed ports and RON tree files.
+//!
+//! Trees are written as RON files, validated against a [`Registry`] of leaf types (every
+//! error of a file at once, located by file, line and column) and built into a [`Tree`]:
+//! a flat arena of nodes ticked without heap allocation. Time comes from an injected
+//! [`Clock`]; nothing here reads the wall clock. There is no robotics in this crate.
+
+pub mod blackboard;
+mod builtins;
+pub mod clock;
+pub mod duration;
+pub mod export;
+pub mod leaf;
+pub mod manifest;
+pub mod observer;
+pub mod ports;
+pub mod registry;
+pub mod status;
+pub mod syntax;
+pub mod tree;
+pub mod value;
+
+pub use blackboard::{Blackboard, BlackboardError, SlotId};
+pub use clock::{Clock, ManualClock};
+pub use leaf::{Ctx, Leaf};
+pub use manifest::{NodeKind, NodeManifest, PortDirection, PortSpec};
+pub use observer::{ConsoleObserver, Observer, OwnedTransition, Transition, TransitionLog};
+pub use ports::{BuildError, Input, Output, PortBindings};
+pub use registry::{Registry, RegistryError};
+pub use status::{Failure, NodeResult, NodeStatus, Status};
+pub use syntax::{Diagnostic, LoadError, Loaded, Report, Severity, load, load_file, load_str, validate};
+pub use tree::{NodeId, NodeInfo, Tree, TreeFailure};
+pub use value::{PortType, PortValue, Value};

@@ -1,0 +1,27 @@
+//! "Did you mean" suggestions for misspelled names.
+
+/// The closest candidate to `word`, phrased as a help line, if one is close enough.
+pub fn did_you_mean<'a>(word: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
+    let lower = word.to_lowercase();
+    candidates
+        .map(|c| {
+            let score = strsim::jaro_winkler(&lower, &c.to_lowercase());
+            (score, c)
+        })
+        .filter(|(score, _)| *score >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| format!("did you mean `{c}`?"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggests_close_names_only() {
+        let names = ["Sequence", "Fallback", "ReactiveSequence"];
+        assert_eq!(did_you_mean("Sequnce", names.into_iter()).as_deref(), Some("did you mean `Sequence`?"));
+        assert_eq!(did_you_mean("fallback", names.into_iter()).as_deref(), Some("did you mean `Fallback`?"));
+        assert_eq!(did_you_mean("Banana", names.into_iter()), None);
+    }
+}
