@@ -95,8 +95,12 @@ impl Blackboard {
     #[inline]
     pub fn read<T: PortValue>(&self, slot: SlotId) -> Result<T, BlackboardError> {
         match &self.values[slot.0 as usize] {
-            Some(v) => T::from_value(v).ok_or_else(|| self.wrong_type(slot, T::TYPE, v.port_type())),
-            None => Err(BlackboardError::Empty { key: self.info[slot.0 as usize].name.clone() }),
+            Some(v) => {
+                T::from_value(v).ok_or_else(|| self.wrong_type(slot, T::TYPE, v.port_type()))
+            }
+            None => Err(BlackboardError::Empty {
+                key: self.info[slot.0 as usize].name.clone(),
+            }),
         }
     }
 
@@ -115,12 +119,19 @@ impl Blackboard {
     }
 
     fn wrong_type(&self, slot: SlotId, expected: PortType, found: PortType) -> BlackboardError {
-        BlackboardError::WrongType { key: self.info[slot.0 as usize].name.clone(), expected, found }
+        BlackboardError::WrongType {
+            key: self.info[slot.0 as usize].name.clone(),
+            expected,
+            found,
+        }
     }
 
     /// The slot of a key of the main tree's scope.
     pub fn key(&self, key: &str) -> Result<SlotId, BlackboardError> {
-        self.root_keys.get(key).copied().ok_or_else(|| BlackboardError::UnknownKey(key.to_string()))
+        self.root_keys
+            .get(key)
+            .copied()
+            .ok_or_else(|| BlackboardError::UnknownKey(key.to_string()))
     }
 
     /// Read a key of the main tree's scope.

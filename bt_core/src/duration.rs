@@ -20,9 +20,17 @@ pub fn parse_duration(text: &str) -> Result<Duration, String> {
         .unwrap_or(t.len());
     let (num, unit) = t.split_at(split);
     let unit = unit.trim();
-    let expected = || format!("expected a duration such as \"500ms\" or \"2s\" (units: ns, us, ms, s, min, h), found {text:?}");
+    let expected = || {
+        format!(
+            "expected a duration such as \"500ms\" or \"2s\" (units: ns, us, ms, s, min, h), found {text:?}"
+        )
+    };
     let value: f64 = num.replace('_', "").parse().map_err(|_| expected())?;
-    let scale = UNITS.iter().find(|(u, _)| *u == unit).map(|(_, s)| *s).ok_or_else(expected)?;
+    let scale = UNITS
+        .iter()
+        .find(|(u, _)| *u == unit)
+        .map(|(_, s)| *s)
+        .ok_or_else(expected)?;
     let nanos = value * scale;
     if !nanos.is_finite() || nanos > u64::MAX as f64 {
         return Err(format!("duration {text:?} is too long"));
@@ -39,7 +47,7 @@ pub fn format_duration(d: Duration) -> String {
     UNITS
         .iter()
         .rev()
-        .find(|(_, scale)| n % (*scale as u128) == 0)
+        .find(|(_, scale)| n.is_multiple_of(*scale as u128))
         .map(|(unit, scale)| format!("{}{unit}", n / (*scale as u128)))
         .unwrap_or_else(|| format!("{n}ns"))
 }
@@ -70,7 +78,12 @@ mod tests {
             Duration::from_nanos(7),
             Duration::from_micros(250),
         ] {
-            assert_eq!(parse_duration(&format_duration(d)).unwrap(), d, "{}", format_duration(d));
+            assert_eq!(
+                parse_duration(&format_duration(d)).unwrap(),
+                d,
+                "{}",
+                format_duration(d)
+            );
         }
     }
 }

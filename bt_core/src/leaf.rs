@@ -59,7 +59,10 @@ impl<W> Ctx<'_, W> {
         match &port.source {
             Source::Literal(v) => Ok(v.clone()),
             Source::Slot(s) => self.bb.read(*s).map_err(|e| port_failure(port.name, e)),
-            Source::Unset => Err(Failure::new("port", format!("port '{}' is not set", port.name))),
+            Source::Unset => Err(Failure::new(
+                "port",
+                format!("port '{}' is not set", port.name),
+            )),
         }
     }
 
@@ -75,7 +78,10 @@ impl<W> Ctx<'_, W> {
     #[inline]
     pub fn set<T: PortValue>(&mut self, port: &Output<T>, value: T) -> Result<(), Failure> {
         match port.slot {
-            Some(s) => self.bb.write(s, value.into_value()).map_err(|e| port_failure(port.name, e)),
+            Some(s) => self
+                .bb
+                .write(s, value.into_value())
+                .map_err(|e| port_failure(port.name, e)),
             None => Ok(()),
         }
     }

@@ -28,6 +28,8 @@ pub use observer::{ConsoleObserver, Observer, OwnedTransition, Transition, Trans
 pub use ports::{BuildError, Input, Output, PortBindings};
 pub use registry::{Registry, RegistryError};
 pub use status::{Failure, NodeResult, NodeStatus, Status};
-pub use syntax::{Diagnostic, LoadError, Loaded, Report, Severity, load, load_file, load_str, validate};
+pub use syntax::{
+    Diagnostic, LoadError, Loaded, Report, Severity, load, load_file, load_str, validate,
+};
 pub use tree::{NodeId, NodeInfo, Tree, TreeFailure};
 pub use value::{PortType, PortValue, Value};

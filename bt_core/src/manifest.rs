@@ -47,15 +47,36 @@ pub struct PortSpec {
 impl PortSpec {
     /// An optional input port.
     pub fn input(name: &'static str, ty: PortType, doc: &'static str) -> Self {
-        PortSpec { name, direction: PortDirection::In, ty, default: None, required: false, doc }
+        PortSpec {
+            name,
+            direction: PortDirection::In,
+            ty,
+            default: None,
+            required: false,
+            doc,
+        }
     }
     /// An output port (written to a blackboard key).
     pub fn output(name: &'static str, ty: PortType, doc: &'static str) -> Self {
-        PortSpec { name, direction: PortDirection::Out, ty, default: None, required: false, doc }
+        PortSpec {
+            name,
+            direction: PortDirection::Out,
+            ty,
+            default: None,
+            required: false,
+            doc,
+        }
     }
     /// An in/out port.
     pub fn inout(name: &'static str, ty: PortType, doc: &'static str) -> Self {
-        PortSpec { name, direction: PortDirection::InOut, ty, default: None, required: false, doc }
+        PortSpec {
+            name,
+            direction: PortDirection::InOut,
+            ty,
+            default: None,
+            required: false,
+            doc,
+        }
     }
     /// Mark the port as required.
     pub fn required(mut self) -> Self {
@@ -106,11 +127,25 @@ pub struct NodeManifest {
 impl NodeManifest {
     /// A synchronous action manifest.
     pub fn action(name: &'static str, doc: &'static str) -> Self {
-        NodeManifest { name, kind: NodeKind::Action, doc, is_async: false, ports: Vec::new(), syntax: None }
+        NodeManifest {
+            name,
+            kind: NodeKind::Action,
+            doc,
+            is_async: false,
+            ports: Vec::new(),
+            syntax: None,
+        }
     }
     /// A condition manifest.
     pub fn condition(name: &'static str, doc: &'static str) -> Self {
-        NodeManifest { name, kind: NodeKind::Condition, doc, is_async: false, ports: Vec::new(), syntax: None }
+        NodeManifest {
+            name,
+            kind: NodeKind::Condition,
+            doc,
+            is_async: false,
+            ports: Vec::new(),
+            syntax: None,
+        }
     }
     /// Mark as asynchronous (stateful: start / running / halt).
     pub fn asynchronous(mut self) -> Self {

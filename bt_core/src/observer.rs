@@ -46,7 +46,11 @@ impl ConsoleObserver {
     }
     /// Print to any writer.
     pub fn new(out: Box<dyn Write + Send>) -> Self {
-        ConsoleObserver { out, leaves_only: false, is_leaf: Vec::new() }
+        ConsoleObserver {
+            out,
+            leaves_only: false,
+            is_leaf: Vec::new(),
+        }
     }
     /// Only print transitions of leaves (actions and conditions): `is_leaf[node id]`.
     pub fn leaves_only(mut self, is_leaf: Vec<bool>) -> Self {
@@ -62,10 +66,21 @@ impl Observer for ConsoleObserver {
             return;
         }
         // A console that went away must not stop the robot: write errors are ignored.
-        let _ = writeln!(self.out, "{:>10.3}s  {:<7} -> {:<7}  {}", t.time.as_secs_f64(), t.from, t.to, t.path);
+        let _ = writeln!(
+            self.out,
+            "{:>10.3}s  {:<7} -> {:<7}  {}",
+            t.time.as_secs_f64(),
+            t.from,
+            t.to,
+            t.path
+        );
     }
     fn on_log(&mut self, time: Duration, _node: NodeId, path: &str, message: &str) {
-        let _ = writeln!(self.out, "{:>10.3}s  log: {message}  ({path})", time.as_secs_f64());
+        let _ = writeln!(
+            self.out,
+            "{:>10.3}s  log: {message}  ({path})",
+            time.as_secs_f64()
+        );
     }
 }
 
@@ -103,18 +118,30 @@ impl TransitionLog {
     }
     /// Transitions so far.
     pub fn transitions(&self) -> Vec<OwnedTransition> {
-        self.inner.lock().map(|d| d.transitions.clone()).unwrap_or_default()
+        self.inner
+            .lock()
+            .map(|d| d.transitions.clone())
+            .unwrap_or_default()
     }
     /// Log lines so far: (time, node path, message).
     pub fn logs(&self) -> Vec<(Duration, String, String)> {
-        self.inner.lock().map(|d| d.logs.clone()).unwrap_or_default()
+        self.inner
+            .lock()
+            .map(|d| d.logs.clone())
+            .unwrap_or_default()
     }
 }
 
 impl Observer for TransitionLog {
     fn on_transition(&mut self, t: &Transition<'_>) {
         if let Ok(mut d) = self.inner.lock() {
-            d.transitions.push(OwnedTransition { time: t.time, node: t.node, path: t.path.to_string(), from: t.from, to: t.to });
+            d.transitions.push(OwnedTransition {
+                time: t.time,
+                node: t.node,
+                path: t.path.to_string(),
+                from: t.from,
+                to: t.to,
+            });
         }
     }
     fn on_log(&mut self, time: Duration, _node: NodeId, path: &str, message: &str) {

@@ -69,9 +69,17 @@ pub struct PortBindings<'a> {
 }
 
 impl PortBindings<'_> {
-    fn binding(&self, name: &str, want: PortType, dirs: &[PortDirection]) -> Result<(&'static str, &Binding), BuildError> {
+    fn binding(
+        &self,
+        name: &str,
+        want: PortType,
+        dirs: &[PortDirection],
+    ) -> Result<(&'static str, &Binding), BuildError> {
         let spec = self.manifest.find_port(name).ok_or_else(|| {
-            BuildError(format!("node type {} asks for port '{name}' that its manifest does not declare", self.manifest.name))
+            BuildError(format!(
+                "node type {} asks for port '{name}' that its manifest does not declare",
+                self.manifest.name
+            ))
         })?;
         if !dirs.contains(&spec.direction) {
             return Err(BuildError(format!(
@@ -85,7 +93,12 @@ impl PortBindings<'_> {
                 self.manifest.name, spec.ty
             )));
         }
-        let b = self.bindings.iter().find(|(n, _)| *n == name).map(|(_, b)| b).unwrap_or(&Binding::Unset);
+        let b = self
+            .bindings
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, b)| b)
+            .unwrap_or(&Binding::Unset);
         Ok((spec.name, b))
     }
 
@@ -107,7 +120,11 @@ impl PortBindings<'_> {
             Binding::Slot(s) => Some(*s),
             _ => None,
         };
-        Ok(Output { name, slot, _t: PhantomData })
+        Ok(Output {
+            name,
+            slot,
+            _t: PhantomData,
+        })
     }
 
     /// The literal value of an input port, for configuration fixed at build time.
@@ -117,7 +134,9 @@ impl PortBindings<'_> {
         let (name, b) = self.binding(name, T::TYPE, &[PortDirection::In])?;
         match b {
             Binding::Literal(v) => literal_as::<T>(name, v).map(Some),
-            Binding::Slot(_) => Err(BuildError(format!("port '{name}' must be a literal value, not a blackboard key"))),
+            Binding::Slot(_) => Err(BuildError(format!(
+                "port '{name}' must be a literal value, not a blackboard key"
+            ))),
             Binding::Unset => Ok(None),
         }
     }
@@ -128,5 +147,11 @@ fn literal_as<T: PortValue>(name: &str, v: &Value) -> Result<T, BuildError> {
         .coerce(T::TYPE)
         .ok()
         .and_then(|v| T::from_value(&v))
-        .ok_or_else(|| BuildError(format!("port '{name}' needs a {} but the literal is a {}", T::TYPE, v.port_type())))
+        .ok_or_else(|| {
+            BuildError(format!(
+                "port '{name}' needs a {} but the literal is a {}",
+                T::TYPE,
+                v.port_type()
+            ))
+        })
 }

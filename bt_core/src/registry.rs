@@ -10,7 +10,8 @@ use crate::ports::{BuildError, PortBindings};
 use crate::syntax::palette::{BUILTIN_SYNTAX, builtin_manifests};
 
 /// Builds a leaf instance from its bound ports.
-pub type Factory<W> = Box<dyn Fn(&PortBindings<'_>) -> Result<Box<dyn Leaf<W>>, BuildError> + Send + Sync>;
+pub type Factory<W> =
+    Box<dyn Fn(&PortBindings<'_>) -> Result<Box<dyn Leaf<W>>, BuildError> + Send + Sync>;
 
 /// A registered leaf type.
 pub struct NodeType<W> {
@@ -52,7 +53,9 @@ pub struct Registry<W> {
 
 impl<W> Default for Registry<W> {
     fn default() -> Self {
-        Registry { types: BTreeMap::new() }
+        Registry {
+            types: BTreeMap::new(),
+        }
     }
 }
 
@@ -97,7 +100,8 @@ impl<W: 'static> Registry<W> {
                 });
             }
         }
-        let factory: Factory<W> = Box::new(move |b| build(b).map(|l| Box::new(l) as Box<dyn Leaf<W>>));
+        let factory: Factory<W> =
+            Box::new(move |b| build(b).map(|l| Box::new(l) as Box<dyn Leaf<W>>));
         self.types.insert(name, NodeType { manifest, factory });
         Ok(())
     }

@@ -70,7 +70,10 @@ pub struct Failure {
 impl Failure {
     /// A failure with the given code and message.
     pub fn new(code: impl Into<Cow<'static, str>>, message: impl Into<Cow<'static, str>>) -> Self {
-        Failure { code: code.into(), message: message.into() }
+        Failure {
+            code: code.into(),
+            message: message.into(),
+        }
     }
 }
 

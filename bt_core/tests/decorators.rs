@@ -38,13 +38,21 @@ fn retry_makes_exactly_n_attempts() {
     assert_eq!(w.take_log(), ["a:start", "a:start", "a:start"]);
     let f = t.failure().unwrap();
     assert_eq!(f.path, "t/Retry/SyncStep");
-    assert!(f.reason.message.ends_with("(after 3 attempts)"), "{}", f.reason.message);
+    assert!(
+        f.reason.message.ends_with("(after 3 attempts)"),
+        "{}",
+        f.reason.message
+    );
 
     w.script("a", &[Failure, Success]);
     assert_eq!(t.tick(&mut w), Success);
     assert_eq!(w.take_log(), ["a:start", "a:start"]);
     w.script("a", &[Failure, Failure, Success]);
-    assert_eq!(t.tick(&mut w), Success, "the attempt count starts over each time");
+    assert_eq!(
+        t.tick(&mut w),
+        Success,
+        "the attempt count starts over each time"
+    );
 }
 
 #[test]
@@ -53,7 +61,11 @@ fn retry_of_an_async_child_spans_ticks() {
     let mut t = tree(&format!("Retry(2, {})", step("a")));
     w.script("a", &[Running, Failure, Running, Success]);
     assert_eq!(t.tick(&mut w), Running);
-    assert_eq!(t.tick(&mut w), Running, "failed once, restarted and running again");
+    assert_eq!(
+        t.tick(&mut w),
+        Running,
+        "failed once, restarted and running again"
+    );
     assert_eq!(t.tick(&mut w), Success);
     assert_eq!(w.take_log(), ["a:start", "a:tick", "a:start", "a:tick"]);
 }
@@ -123,11 +135,18 @@ fn wait_leaf_uses_the_tree_clock() {
 #[test]
 fn run_once_replays_its_first_result_forever() {
     let mut w = World::default();
-    let mut t = tree(&format!("Sequence([RunOnce({}), {}])", sync("init"), sync("work")));
+    let mut t = tree(&format!(
+        "Sequence([RunOnce({}), {}])",
+        sync("init"),
+        sync("work")
+    ));
     for _ in 0..3 {
         assert_eq!(t.tick(&mut w), Success);
     }
-    assert_eq!(w.take_log(), ["init:start", "work:start", "work:start", "work:start"]);
+    assert_eq!(
+        w.take_log(),
+        ["init:start", "work:start", "work:start", "work:start"]
+    );
 
     let mut t = tree(&format!("RunOnce({})", sync("init")));
     w.script("init", &[Failure, Success]);

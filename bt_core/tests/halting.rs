@@ -9,7 +9,12 @@ use common::*;
 fn a_preempted_branch_is_halted_before_the_fallback_starts_the_next_child() {
     // The ordering BehaviorTree.CPP gets wrong (issue 1031): when the guard fails, `work`
     // must be halted before `recover` starts.
-    let src = format!("Fallback([ReactiveSequence([{}, {}]), {}])", flag("guard"), step("work"), step("recover"));
+    let src = format!(
+        "Fallback([ReactiveSequence([{}, {}]), {}])",
+        flag("guard"),
+        step("work"),
+        step("recover")
+    );
     let mut t = tree(&src);
     let mut w = World::default();
     w.flag("guard", true);
@@ -18,7 +23,16 @@ fn a_preempted_branch_is_halted_before_the_fallback_starts_the_next_child() {
     assert_eq!(t.tick(&mut w), Running);
     w.flag("guard", false);
     assert_eq!(t.tick(&mut w), Running);
-    assert_eq!(w.take_log(), ["guard:check", "work:start", "guard:check", "work:halt", "recover:start"]);
+    assert_eq!(
+        w.take_log(),
+        [
+            "guard:check",
+            "work:start",
+            "guard:check",
+            "work:halt",
+            "recover:start"
+        ]
+    );
 }
 
 #[test]
@@ -44,7 +58,12 @@ fn halting_is_depth_first_and_in_child_order() {
     assert_eq!(t.tick(&mut w), Running);
     w.flag("go", false);
     assert_eq!(t.tick(&mut w), Failure);
-    assert_eq!(w.take_log(), ["go:check", "a0:start", "a1:start", "b1:start", "go:check", "a1:halt", "b1:halt"]);
+    assert_eq!(
+        w.take_log(),
+        [
+            "go:check", "a0:start", "a1:start", "b1:start", "go:check", "a1:halt", "b1:halt"
+        ]
+    );
     // Each Running → Idle transition of a parent comes after those of its descendants.
     let idle: Vec<String> = log
         .transitions()
@@ -74,7 +93,10 @@ fn tree_halt_stops_everything_and_a_new_run_starts_fresh() {
     t.halt(&mut w);
     assert_eq!(t.status(), bt_core::NodeStatus::Idle);
     assert_eq!(t.tick(&mut w), Success);
-    assert_eq!(w.take_log(), ["a:start", "b:start", "b:halt", "a:start", "b:start"]);
+    assert_eq!(
+        w.take_log(),
+        ["a:start", "b:start", "b:halt", "a:start", "b:start"]
+    );
 }
 
 #[test]

@@ -39,11 +39,29 @@ fn remapped_keys_reach_the_parent_and_private_keys_stay_private() {
     let mut w = World::default();
     assert_eq!(t.tick(&mut w), Success);
     let bb = t.blackboard();
-    assert_eq!(bb.get::<f64>("level").unwrap(), 3.0, "second instance wrote by=3 into the parent's level");
-    assert_eq!(bb.get::<f64>("scratch").unwrap(), 99.0, "the subtrees' `scratch` is their own");
+    assert_eq!(
+        bb.get::<f64>("level").unwrap(),
+        3.0,
+        "second instance wrote by=3 into the parent's level"
+    );
+    assert_eq!(
+        bb.get::<f64>("scratch").unwrap(),
+        99.0,
+        "the subtrees' `scratch` is their own"
+    );
     let names: Vec<&str> = bb.slots().iter().map(|s| s.name.as_str()).collect();
-    for expected in ["bump#1/scratch", "bump#2/scratch", "bump#1/by", "local#1/level", "level", "scratch"] {
-        assert!(names.contains(&expected), "{expected} missing from {names:?}");
+    for expected in [
+        "bump#1/scratch",
+        "bump#2/scratch",
+        "bump#1/by",
+        "local#1/level",
+        "level",
+        "scratch",
+    ] {
+        assert!(
+            names.contains(&expected),
+            "{expected} missing from {names:?}"
+        );
     }
 }
 

@@ -15,6 +15,12 @@ impl<W> Leaf<W> for Always {
 }
 
 pub(super) fn register<W: 'static>(r: &mut Registry<W>) -> Result<(), RegistryError> {
-    r.register(NodeManifest::action("AlwaysSuccess", "Succeeds immediately."), |_| Ok(Always(Status::Success)))?;
-    r.register(NodeManifest::action("AlwaysFailure", "Fails immediately."), |_| Ok(Always(Status::Failure)))
+    r.register(
+        NodeManifest::action("AlwaysSuccess", "Succeeds immediately."),
+        |_| Ok(Always(Status::Success)),
+    )?;
+    r.register(
+        NodeManifest::action("AlwaysFailure", "Fails immediately."),
+        |_| Ok(Always(Status::Failure)),
+    )
 }

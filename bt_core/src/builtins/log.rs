@@ -26,8 +26,20 @@ impl<W> Leaf<W> for Log {
 }
 
 pub(super) fn register<W: 'static>(r: &mut Registry<W>) -> Result<(), RegistryError> {
-    let m = NodeManifest::action("Log", "Sends a message (and optionally a value) to the observers; succeeds.")
-        .port(PortSpec::input("message", PortType::Str, "Text to log.").required())
-        .port(PortSpec::input("value", PortType::Any, "A value to append, usually \"{key}\"."));
-    r.register(m, |p| Ok(Log { message: p.input("message")?, value: p.input("value")? }))
+    let m = NodeManifest::action(
+        "Log",
+        "Sends a message (and optionally a value) to the observers; succeeds.",
+    )
+    .port(PortSpec::input("message", PortType::Str, "Text to log.").required())
+    .port(PortSpec::input(
+        "value",
+        PortType::Any,
+        "A value to append, usually \"{key}\".",
+    ));
+    r.register(m, |p| {
+        Ok(Log {
+            message: p.input("message")?,
+            value: p.input("value")?,
+        })
+    })
 }

@@ -21,8 +21,16 @@ impl<W> Leaf<W> for SetBlackboard {
 }
 
 pub(super) fn register<W: 'static>(r: &mut Registry<W>) -> Result<(), RegistryError> {
-    let m = NodeManifest::action("SetBlackboard", "Writes `value` (a literal or another key) to `key`; succeeds.")
-        .port(PortSpec::output("key", PortType::Any, "Destination, \"{key}\".").required())
-        .port(PortSpec::input("value", PortType::Any, "Value to write.").required());
-    r.register(m, |p| Ok(SetBlackboard { value: p.input("value")?, key: p.output("key")? }))
+    let m = NodeManifest::action(
+        "SetBlackboard",
+        "Writes `value` (a literal or another key) to `key`; succeeds.",
+    )
+    .port(PortSpec::output("key", PortType::Any, "Destination, \"{key}\".").required())
+    .port(PortSpec::input("value", PortType::Any, "Value to write.").required());
+    r.register(m, |p| {
+        Ok(SetBlackboard {
+            value: p.input("value")?,
+            key: p.output("key")?,
+        })
+    })
 }

@@ -21,13 +21,32 @@ impl<W> Leaf<W> for Wait {
         self.on_running(cx)
     }
     fn on_running(&mut self, cx: &mut Ctx<'_, W>) -> NodeResult {
-        Ok(if cx.now() >= self.until { Status::Success } else { Status::Running })
+        Ok(if cx.now() >= self.until {
+            Status::Success
+        } else {
+            Status::Running
+        })
     }
 }
 
 pub(super) fn register<W: 'static>(r: &mut Registry<W>) -> Result<(), RegistryError> {
-    let m = NodeManifest::action("Wait", "Runs for the given duration of tree time, then succeeds.")
-        .asynchronous()
-        .port(PortSpec::input("duration", PortType::Duration, "How long to wait, e.g. \"500ms\".").required());
-    r.register(m, |p| Ok(Wait { duration: p.input("duration")?, until: Duration::ZERO }))
+    let m = NodeManifest::action(
+        "Wait",
+        "Runs for the given duration of tree time, then succeeds.",
+    )
+    .asynchronous()
+    .port(
+        PortSpec::input(
+            "duration",
+            PortType::Duration,
+            "How long to wait, e.g. \"500ms\".",
+        )
+        .required(),
+    );
+    r.register(m, |p| {
+        Ok(Wait {
+            duration: p.input("duration")?,
+            until: Duration::ZERO,
+        })
+    })
 }

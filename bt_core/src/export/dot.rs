@@ -8,7 +8,9 @@ use crate::tree::NodeInfo;
 
 /// A dot digraph of the tree; subtrees are drawn as clusters.
 pub fn to_dot(nodes: &[NodeInfo]) -> String {
-    let mut out = String::from("digraph tree {\n  rankdir=TB;\n  node [fontname=\"Helvetica\", fontsize=10];\n");
+    let mut out = String::from(
+        "digraph tree {\n  rankdir=TB;\n  node [fontname=\"Helvetica\", fontsize=10];\n",
+    );
     if !nodes.is_empty() {
         emit(nodes, 0, &mut out, 1);
     }
@@ -26,10 +28,18 @@ fn emit(nodes: &[NodeInfo], id: usize, out: &mut String, indent: usize) {
         NodeKind::Decorator => "hexagon",
         NodeKind::SubTree => "box, style=dashed",
     };
-    let _ = writeln!(out, "{pad}n{id} [label=\"{}\", shape={shape}];", escape(&label(n)));
+    let _ = writeln!(
+        out,
+        "{pad}n{id} [label=\"{}\", shape={shape}];",
+        escape(&label(n))
+    );
     let cluster = n.kind == NodeKind::SubTree;
     if cluster {
-        let _ = writeln!(out, "{pad}subgraph cluster_{id} {{\n{pad}  style=dotted; label=\"{}\";", escape(n.path.rsplit('/').next().unwrap_or_default()));
+        let _ = writeln!(
+            out,
+            "{pad}subgraph cluster_{id} {{\n{pad}  style=dotted; label=\"{}\";",
+            escape(n.path.rsplit('/').next().unwrap_or_default())
+        );
     }
     for c in &n.children {
         emit(nodes, c.index(), out, indent + usize::from(cluster));
@@ -43,5 +53,7 @@ fn emit(nodes: &[NodeInfo], id: usize, out: &mut String, indent: usize) {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('\\', "\\\\").replace('"', "\\\"").replace('\n', "\\n")
+    s.replace('\\', "\\\\")
+        .replace('"', "\\\"")
+        .replace('\n', "\\n")
 }

@@ -26,7 +26,11 @@ fn emit(nodes: &[NodeInfo], id: usize, out: &mut String) {
     };
     let cluster = n.kind == NodeKind::SubTree;
     if cluster {
-        let _ = writeln!(out, "  subgraph s{id} [\"{}\"]", escape(n.path.rsplit('/').next().unwrap_or_default()));
+        let _ = writeln!(
+            out,
+            "  subgraph s{id} [\"{}\"]",
+            escape(n.path.rsplit('/').next().unwrap_or_default())
+        );
     }
     for c in &n.children {
         emit(nodes, c.index(), out);

@@ -12,7 +12,9 @@ use crate::tree::NodeInfo;
 fn label(n: &NodeInfo) -> String {
     let mut s = match (&n.name, n.kind) {
         (Some(name), _) => format!("{name}\n({})", n.type_name),
-        (None, crate::NodeKind::SubTree) => format!("SubTree\n{}", n.path.rsplit('/').next().unwrap_or_default()),
+        (None, crate::NodeKind::SubTree) => {
+            format!("SubTree\n{}", n.path.rsplit('/').next().unwrap_or_default())
+        }
         (None, _) => n.type_name.clone(),
     };
     for (k, v) in &n.params {

@@ -18,7 +18,7 @@ use crate::manifest::{NodeKind, PortSpec};
 use crate::ports::{Binding, PortBindings};
 use crate::registry::Registry;
 use crate::status::NodeStatus;
-use crate::tree::{Node, NodeId, NodeInfo, Op, Tree};
+use crate::tree::{Node, NodeId, NodeInfo, Op, Parts, Tree};
 use crate::value::{PortType, Value};
 
 /// Most nodes one tree may expand to (guards against exponential subtree fan-out).
@@ -34,6 +34,14 @@ struct SlotUse {
     written: bool,
 }
 
+/// Where a node is being built: its tree, parent, path and depth.
+struct Place<'p> {
+    decl: &'p TreeDecl,
+    parent: Option<u32>,
+    path: String,
+    depth: usize,
+}
+
 /// The keys of one tree instance.
 struct Scope {
     keys: HashMap<String, SlotId>,
@@ -44,7 +52,11 @@ struct Scope {
 
 impl Scope {
     fn new(prefix: String) -> Self {
-        Scope { keys: HashMap::new(), remapped: HashMap::new(), prefix }
+        Scope {
+            keys: HashMap::new(),
+            remapped: HashMap::new(),
+            prefix,
+        }
     }
 }
 
@@ -68,21 +80,43 @@ pub(crate) struct Compiler<'a, W> {
 
 /// `"{key}"` → `Some(Ok(key))`; a malformed reference → `Some(Err(..))`; anything else → `None`.
 fn key_ref(ast: &Ast) -> Option<Result<&str, String>> {
-    let AstKind::Str(s) = &ast.kind else { return None };
+    let AstKind::Str(s) = &ast.kind else {
+        return None;
+    };
     let inner = s.strip_prefix('{')?.strip_suffix('}')?;
-    let valid = inner.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && inner.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '-'));
+    let valid = inner
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && inner
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '-'));
     Some(if valid {
         Ok(inner)
     } else {
-        Err(format!("`{s}` is not a valid blackboard key: use letters, digits, `_`, `.` or `-`, starting with a letter"))
+        Err(format!(
+            "`{s}` is not a valid blackboard key: use letters, digits, `_`, `.` or `-`, starting with a letter"
+        ))
     })
+}
+
+/// "a duration such as \"500ms\"", "a float", … for messages.
+fn expectation(ty: PortType) -> String {
+    match ty {
+        PortType::Duration => "a duration such as \"500ms\"".into(),
+        PortType::Int => "an integer".into(),
+        PortType::Any => "a value".into(),
+        PortType::FloatList => "a list of numbers such as [0.1, 0.2]".into(),
+        t => format!("a {t}"),
+    }
 }
 
 /// A literal in the file as a value of the expected type.
 fn literal(ast: &Ast, ty: PortType) -> Result<Value, String> {
     if let PortType::Custom(name) = ty {
-        return Err(format!("a {name} cannot be written as a literal; connect the port to a blackboard key such as \"{{key}}\""));
+        return Err(format!(
+            "a {name} cannot be written as a literal; connect the port to a blackboard key such as \"{{key}}\""
+        ));
     }
     let v = match (&ast.kind, ty) {
         (AstKind::Str(s), PortType::Duration) => Value::Duration(parse_duration(s)?),
@@ -101,14 +135,25 @@ fn literal(ast: &Ast, ty: PortType) -> Result<Value, String> {
                 .collect();
             Value::FloatList(nums.ok_or("a list literal must hold numbers only")?.into())
         }
-        (k, _) => return Err(format!("expected a {ty}, found {}", k.describe())),
+        (k, _) => {
+            return Err(format!(
+                "expected {}, found {}",
+                expectation(ty),
+                k.describe()
+            ));
+        }
     };
     let found = v.port_type();
-    v.coerce(ty).map_err(|v| format!("expected a {ty}, found a {found} ({v})"))
+    v.coerce(ty)
+        .map_err(|v| format!("expected {}, found {v} ({found})", expectation(ty)))
 }
 
 impl<'a, W> Compiler<'a, W> {
-    pub fn new(registry: &'a Registry<W>, trees: &'a HashMap<&'a str, &'a TreeDecl>, sources: &'a Sources) -> Self {
+    pub fn new(
+        registry: &'a Registry<W>,
+        trees: &'a HashMap<&'a str, &'a TreeDecl>,
+        sources: &'a Sources,
+    ) -> Self {
         Compiler {
             registry,
             trees,
@@ -127,22 +172,52 @@ impl<'a, W> Compiler<'a, W> {
         }
     }
 
-    fn error(&mut self, code: &'static str, file: FileId, span: Range<usize>, msg: impl Into<String>) {
+    fn error(
+        &mut self,
+        code: &'static str,
+        file: FileId,
+        span: Range<usize>,
+        msg: impl Into<String>,
+    ) {
         self.diags.push(Diagnostic::error(code, file, span, msg));
     }
 
-    fn error_help(&mut self, code: &'static str, file: FileId, span: Range<usize>, msg: impl Into<String>, help: Option<String>) {
-        self.diags.push(Diagnostic::error(code, file, span, msg).with_help_opt(help));
+    fn error_help(
+        &mut self,
+        code: &'static str,
+        file: FileId,
+        span: Range<usize>,
+        msg: impl Into<String>,
+        help: Option<String>,
+    ) {
+        self.diags
+            .push(Diagnostic::error(code, file, span, msg).with_help_opt(help));
     }
 
     /// Build tree `name` as a root. `warn_unwritten`: report keys read but never written.
-    pub fn build(mut self, name: &'a str, warn_unwritten: bool) -> (Option<Tree<W>>, Vec<Diagnostic>) {
+    /// Returns the tree (if there were no errors), the findings and the number of nodes made.
+    pub fn build(
+        mut self,
+        name: &'a str,
+        warn_unwritten: bool,
+    ) -> (Option<Tree<W>>, Vec<Diagnostic>, usize) {
         let Some(decl) = self.trees.get(name).copied() else {
-            return (None, self.diags);
+            return (None, self.diags, 0);
         };
         let mut scope = Scope::new(String::new());
         self.stack.push(name);
-        let root = decl.root.as_ref().and_then(|r| self.node(r, decl, &mut scope, None, format!("{name}/{}", Self::label(r)), 0));
+        let root = decl.root.as_ref().and_then(|r| {
+            self.node(
+                r,
+                Place {
+                    decl,
+                    parent: None,
+                    path: format!("{name}/{}", Self::label(r)),
+                    depth: 0,
+                },
+                &mut scope,
+            )
+        });
         self.initials(decl, &mut scope);
         self.stack.pop();
         for (k, s) in &scope.keys {
@@ -151,11 +226,24 @@ impl<'a, W> Compiler<'a, W> {
         if warn_unwritten {
             self.unwritten_warnings();
         }
-        let ok = root.is_some() && !self.diags.iter().any(|d| d.severity == super::Severity::Error);
+        let ok = root.is_some()
+            && !self
+                .diags
+                .iter()
+                .any(|d| d.severity == super::Severity::Error);
+        let made = self.nodes.len();
         let tree = ok.then(|| {
-            Tree::from_parts(self.nodes, self.children, self.leaves, self.switch_cases, self.info, self.bb, name.to_string(), decl.doc.clone())
+            let parts = Parts {
+                nodes: self.nodes,
+                children: self.children,
+                leaves: self.leaves,
+                switch_cases: self.switch_cases,
+                info: self.info,
+                bb: self.bb,
+            };
+            Tree::from_parts(parts, name.to_string(), decl.doc.clone())
         });
-        (tree, self.diags)
+        (tree, self.diags, made)
     }
 
     fn unwritten_warnings(&mut self) {
@@ -181,7 +269,8 @@ impl<'a, W> Compiler<'a, W> {
             Some(s) => *s,
             None => {
                 self.uses.push(SlotUse::default());
-                self.bb.add_slot(format!("{}{key}", scope.prefix), PortType::Any)
+                self.bb
+                    .add_slot(format!("{}{key}", scope.prefix), PortType::Any)
             }
         };
         scope.keys.insert(key.to_string(), s);
@@ -189,7 +278,14 @@ impl<'a, W> Compiler<'a, W> {
     }
 
     /// Record a port's use of a slot and unify its type.
-    fn use_slot(&mut self, slot: SlotId, spec: &PortSpec, file: FileId, span: Range<usize>, node: &str) {
+    fn use_slot(
+        &mut self,
+        slot: SlotId,
+        spec: &PortSpec,
+        file: FileId,
+        span: Range<usize>,
+        node: &str,
+    ) {
         let u = &mut self.uses[slot.0 as usize];
         if spec.direction.reads() {
             u.reads.push((file, span.clone()));
@@ -197,10 +293,23 @@ impl<'a, W> Compiler<'a, W> {
         if spec.direction.writes() {
             u.written = true;
         }
-        self.unify(slot, spec.ty, file, span, format!("port `{}` of {node}", spec.name));
+        self.unify(
+            slot,
+            spec.ty,
+            file,
+            span,
+            format!("port `{}` of {node}", spec.name),
+        );
     }
 
-    fn unify(&mut self, slot: SlotId, ty: PortType, file: FileId, span: Range<usize>, user: String) {
+    fn unify(
+        &mut self,
+        slot: SlotId,
+        ty: PortType,
+        file: FileId,
+        span: Range<usize>,
+        user: String,
+    ) {
         if ty == PortType::Any {
             return;
         }
@@ -214,7 +323,14 @@ impl<'a, W> Compiler<'a, W> {
                 Some((f, s, who)) => format!(" by {who} at {}", self.sources.location(*f, s)),
                 None => String::new(),
             };
-            self.error("key-type", file, span, format!("blackboard key `{key}` is used as a {ty} by {user}, but as a {current}{first}"));
+            self.error(
+                "key-type",
+                file,
+                span,
+                format!(
+                    "blackboard key `{key}` is used as a {ty} by {user}, but as a {current}{first}"
+                ),
+            );
         }
     }
 
@@ -227,24 +343,52 @@ impl<'a, W> Compiler<'a, W> {
                 // A value the caller passes wins over the subtree's own default.
                 Ok(_) if remapped => {}
                 Ok(v) => {
-                    self.unify(slot, v.port_type(), decl.file, ast.span.clone(), format!("the initial value of `{key}`"));
+                    self.unify(
+                        slot,
+                        v.port_type(),
+                        decl.file,
+                        ast.span.clone(),
+                        format!("the initial value of `{key}`"),
+                    );
                     self.bb.set_initial(slot, v);
                     self.uses[slot.0 as usize].written = true;
                 }
-                Err(e) => self.error("port-type", decl.file, ast.span.clone(), format!("initial value of `{key}`: {e}")),
+                Err(e) => self.error(
+                    "port-type",
+                    decl.file,
+                    ast.span.clone(),
+                    format!("initial value of `{key}`: {e}"),
+                ),
             }
         }
     }
 
-    fn push(&mut self, op: Op, kind: NodeKind, type_name: &str, spec: &NodeSpec, decl: &TreeDecl, parent: Option<u32>, path: String) -> u32 {
+    fn push(
+        &mut self,
+        op: Op,
+        kind: NodeKind,
+        type_name: &str,
+        spec: &NodeSpec,
+        at: &Place,
+    ) -> u32 {
+        let decl = at.decl;
         let id = self.nodes.len() as u32;
-        self.nodes.push(Node { op, status: NodeStatus::Idle, first: 0, len: 0, idx: 0, count: 0, since: Duration::ZERO, is_async: false });
+        self.nodes.push(Node {
+            op,
+            status: NodeStatus::Idle,
+            first: 0,
+            len: 0,
+            idx: 0,
+            count: 0,
+            since: Duration::ZERO,
+            is_async: false,
+        });
         self.info.push(NodeInfo {
-            path,
+            path: at.path.clone(),
             type_name: type_name.to_string(),
             kind,
             name: spec.name.clone(),
-            parent: parent.map(NodeId),
+            parent: at.parent.map(NodeId),
             children: Vec::new(),
             tree: decl.name.clone(),
             location: self.sources.location(decl.file, &spec.span),
@@ -278,12 +422,28 @@ impl<'a, W> Compiler<'a, W> {
         }
     }
 
-    fn kids(&mut self, specs: &[&NodeSpec], decl: &TreeDecl, scope: &mut Scope, parent: u32, path: &str, depth: usize) -> Option<Vec<u32>> {
+    fn kids(
+        &mut self,
+        specs: &[&NodeSpec],
+        at: &Place,
+        parent: u32,
+        scope: &mut Scope,
+    ) -> Option<Vec<u32>> {
         let mut out = Vec::with_capacity(specs.len());
         let mut ok = true;
         for (i, s) in specs.iter().enumerate() {
-            let seg = if specs.len() > 1 && s.name.is_none() { format!("{}[{i}]", Self::label(s)) } else { Self::label(s).to_string() };
-            match self.node(s, decl, scope, Some(parent), format!("{path}/{seg}"), depth + 1) {
+            let seg = if specs.len() > 1 && s.name.is_none() {
+                format!("{}[{i}]", Self::label(s))
+            } else {
+                Self::label(s).to_string()
+            };
+            let place = Place {
+                decl: at.decl,
+                parent: Some(parent),
+                path: format!("{}/{seg}", at.path),
+                depth: at.depth + 1,
+            };
+            match self.node(s, place, scope) {
                 Some(id) => out.push(id),
                 None => ok = false,
             }
@@ -291,12 +451,22 @@ impl<'a, W> Compiler<'a, W> {
         ok.then_some(out)
     }
 
-    fn node(&mut self, spec: &NodeSpec, decl: &TreeDecl, scope: &mut Scope, parent: Option<u32>, path: String, depth: usize) -> Option<u32> {
+    fn node(&mut self, spec: &NodeSpec, at: Place, scope: &mut Scope) -> Option<u32> {
+        let (decl, depth) = (at.decl, at.depth);
         if depth > MAX_TREE_DEPTH || self.nodes.len() >= MAX_NODES {
             if !self.overflow {
                 self.overflow = true;
-                let what = if depth > MAX_TREE_DEPTH { format!("nests deeper than {MAX_TREE_DEPTH} levels") } else { format!("expands to more than {MAX_NODES} nodes") };
-                self.error("too-large", decl.file, spec.span.clone(), format!("the tree {what} here (subtrees expanded)"));
+                let what = if depth > MAX_TREE_DEPTH {
+                    format!("nests deeper than {MAX_TREE_DEPTH} levels")
+                } else {
+                    format!("expands to more than {MAX_NODES} nodes")
+                };
+                self.error(
+                    "too-large",
+                    decl.file,
+                    spec.span.clone(),
+                    format!("the tree {what} here (subtrees expanded)"),
+                );
             }
             return None;
         }
@@ -313,28 +483,45 @@ impl<'a, W> Compiler<'a, W> {
                     ControlKind::IfThenElse => Op::IfThenElse,
                     ControlKind::WhileDoElse => Op::WhileDoElse,
                 };
-                let id = self.push(op, NodeKind::Control, control_name(*ck), spec, decl, parent, path.clone());
+                let id = self.push(op, NodeKind::Control, control_name(*ck), spec, &at);
                 let refs: Vec<&NodeSpec> = children.iter().collect();
-                let kids = self.kids(&refs, decl, scope, id, &path, depth)?;
+                let kids = self.kids(&refs, &at, id, scope)?;
                 self.set_children(id, &kids);
-                if matches!(ck, ControlKind::ReactiveSequence | ControlKind::ReactiveFallback) {
+                if matches!(
+                    ck,
+                    ControlKind::ReactiveSequence | ControlKind::ReactiveFallback
+                ) {
                     self.check_reactive(&kids, file, spec, control_name(*ck));
                 }
                 Some(id)
             }
-            SpecKind::Parallel { success, failure, children } => {
+            SpecKind::Parallel {
+                success,
+                failure,
+                children,
+            } => {
                 let n = children.len() as u32;
-                let op = Op::Parallel { success: success.as_ref().map_or(n, |s| s.0), failure: failure.as_ref().map_or(1, |f| f.0) };
-                let id = self.push(op, NodeKind::Control, "Parallel", spec, decl, parent, path.clone());
+                let op = Op::Parallel {
+                    success: success.as_ref().map_or(n, |s| s.0),
+                    failure: failure.as_ref().map_or(1, |f| f.0),
+                };
+                let id = self.push(op, NodeKind::Control, "Parallel", spec, &at);
                 if let Op::Parallel { success, failure } = op {
-                    self.info[id as usize].params = vec![("success".into(), success.to_string()), ("failure".into(), failure.to_string())];
+                    self.info[id as usize].params = vec![
+                        ("success".into(), success.to_string()),
+                        ("failure".into(), failure.to_string()),
+                    ];
                 }
                 let refs: Vec<&NodeSpec> = children.iter().collect();
-                let kids = self.kids(&refs, decl, scope, id, &path, depth)?;
+                let kids = self.kids(&refs, &at, id, scope)?;
                 self.set_children(id, &kids);
                 Some(id)
             }
-            SpecKind::Switch { key, cases, default } => self.switch(spec, key, cases, default.as_deref(), decl, scope, parent, path, depth),
+            SpecKind::Switch {
+                key,
+                cases,
+                default,
+            } => self.switch(spec, key, cases, default.as_deref(), at, scope),
             SpecKind::Decorator(dk, child) => {
                 let (op, own_async) = match *dk {
                     DecoratorKind::Inverter => (Op::Inverter, false),
@@ -347,20 +534,26 @@ impl<'a, W> Compiler<'a, W> {
                     DecoratorKind::RunOnce => (Op::RunOnce, false),
                     DecoratorKind::KeepRunningUntilFailure => (Op::KeepRunningUntilFailure, true),
                 };
-                let id = self.push(op, NodeKind::Decorator, decorator_name(dk), spec, decl, parent, path.clone());
+                let id = self.push(op, NodeKind::Decorator, decorator_name(dk), spec, &at);
                 self.nodes[id as usize].is_async = own_async;
                 self.info[id as usize].params = match *dk {
                     DecoratorKind::Retry(n) => vec![("attempts".into(), n.to_string())],
                     DecoratorKind::Repeat(n) => vec![("times".into(), n.to_string())],
-                    DecoratorKind::Timeout(d) | DecoratorKind::Delay(d) => vec![("duration".into(), format_duration(d))],
+                    DecoratorKind::Timeout(d) | DecoratorKind::Delay(d) => {
+                        vec![("duration".into(), format_duration(d))]
+                    }
                     _ => Vec::new(),
                 };
-                let kids = self.kids(&[child.as_ref()], decl, scope, id, &path, depth)?;
+                let kids = self.kids(&[child.as_ref()], &at, id, scope)?;
                 self.set_children(id, &kids);
                 Some(id)
             }
-            SpecKind::Leaf { kind, type_name, ports } => self.leaf(spec, *kind, type_name, ports, decl, scope, parent, path),
-            SpecKind::SubTree { tree, remap } => self.subtree(spec, tree, remap, decl, scope, parent, path, depth),
+            SpecKind::Leaf {
+                kind,
+                type_name,
+                ports,
+            } => self.leaf(spec, *kind, type_name, ports, at, scope),
+            SpecKind::SubTree { tree, remap } => self.subtree(spec, tree, remap, at, scope),
         }
     }
 
@@ -386,21 +579,20 @@ impl<'a, W> Compiler<'a, W> {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn switch(
         &mut self,
         spec: &NodeSpec,
         key: &(String, Range<usize>),
         cases: &[(Ast, NodeSpec)],
         default: Option<&NodeSpec>,
-        decl: &TreeDecl,
+        at: Place,
         scope: &mut Scope,
-        parent: Option<u32>,
-        path: String,
-        depth: usize,
     ) -> Option<u32> {
-        let file = decl.file;
-        let key_ast = Ast { kind: AstKind::Str(key.0.clone()), span: key.1.clone() };
+        let file = at.decl.file;
+        let key_ast = Ast {
+            kind: AstKind::Str(key.0.clone()),
+            span: key.1.clone(),
+        };
         let slot = match key_ref(&key_ast) {
             Some(Ok(k)) => self.slot(scope, k),
             Some(Err(e)) => {
@@ -422,45 +614,91 @@ impl<'a, W> Compiler<'a, W> {
                 _ => continue,
             };
             if values.iter().any(|x: &Value| x.loosely_equals(&v)) {
-                self.error("duplicate", file, case.span.clone(), format!("Switch case {v} is given twice"));
+                self.error(
+                    "duplicate",
+                    file,
+                    case.span.clone(),
+                    format!("Switch case {v} is given twice"),
+                );
             }
-            self.unify(slot, v.port_type(), file, case.span.clone(), format!("Switch case {v}"));
+            self.unify(
+                slot,
+                v.port_type(),
+                file,
+                case.span.clone(),
+                format!("Switch case {v}"),
+            );
             values.push(v);
         }
         let table = self.switch_cases.len() as u32;
         self.switch_cases.push(values);
-        let id = self.push(Op::Switch { key: slot, table }, NodeKind::Control, "Switch", spec, decl, parent, path.clone());
+        let id = self.push(
+            Op::Switch { key: slot, table },
+            NodeKind::Control,
+            "Switch",
+            spec,
+            &at,
+        );
         self.info[id as usize].params = vec![("key".into(), key.0.clone())];
         let mut refs: Vec<&NodeSpec> = cases.iter().map(|(_, n)| n).collect();
         refs.extend(default);
-        let kids = self.kids(&refs, decl, scope, id, &path, depth)?;
+        let kids = self.kids(&refs, &at, id, scope)?;
         self.set_children(id, &kids);
         Some(id)
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn leaf(&mut self, spec: &NodeSpec, kind: NodeKind, type_name: &Ident, ports: &[(Ident, Ast)], decl: &TreeDecl, scope: &mut Scope, parent: Option<u32>, path: String) -> Option<u32> {
-        let file = decl.file;
+    fn leaf(
+        &mut self,
+        spec: &NodeSpec,
+        kind: NodeKind,
+        type_name: &Ident,
+        ports: &[(Ident, Ast)],
+        at: Place,
+        scope: &mut Scope,
+    ) -> Option<u32> {
+        let file = at.decl.file;
         let registry = self.registry;
-        let what = if kind == NodeKind::Condition { "condition" } else { "action" };
+        let what = if kind == NodeKind::Condition {
+            "condition"
+        } else {
+            "action"
+        };
         let Some(nt) = registry.get(&type_name.name) else {
             let help = if BUILTIN_SYNTAX.contains(&type_name.name.as_str()) {
-                Some(format!("`{0}` is built into the file format: write {0}(..) directly, not inside Action/Condition", type_name.name))
+                Some(format!(
+                    "`{0}` is built into the file format: write {0}(..) directly, not inside Action/Condition",
+                    type_name.name
+                ))
             } else {
                 did_you_mean(&type_name.name, registry.names())
             };
-            self.error_help("unknown-node", file, type_name.span.clone(), format!("unknown {what} type `{}`", type_name.name), help);
+            self.error_help(
+                "unknown-node",
+                file,
+                type_name.span.clone(),
+                format!("unknown {what} type `{}`", type_name.name),
+                help,
+            );
             return None;
         };
         let m = &nt.manifest;
         let before = self.diags.len();
         if m.kind != kind {
-            let right = if m.kind == NodeKind::Condition { "Condition" } else { "Action" };
+            let right = if m.kind == NodeKind::Condition {
+                "Condition"
+            } else {
+                "Action"
+            };
             self.error_help(
                 "node-kind",
                 file,
                 type_name.span.clone(),
-                format!("`{}` is registered as a{} {}", m.name, if right == "Action" { "n" } else { "" }, right.to_lowercase()),
+                format!(
+                    "`{}` is registered as a{} {}",
+                    m.name,
+                    if right == "Action" { "n" } else { "" },
+                    right.to_lowercase()
+                ),
                 Some(format!("write {right}(\"{}\", ..)", m.name)),
             );
         }
@@ -469,9 +707,20 @@ impl<'a, W> Compiler<'a, W> {
         for (pname, ast) in ports {
             let Some(ps) = m.find_port(&pname.name) else {
                 let known: Vec<&str> = m.ports.iter().map(|p| p.name).collect();
-                let help = did_you_mean(&pname.name, known.iter().copied())
-                    .or_else(|| Some(if known.is_empty() { format!("`{}` has no ports", m.name) } else { format!("its ports are: {}", known.join(", ")) }));
-                self.error_help("unknown-port", file, pname.span.clone(), format!("`{}` has no port `{}`", m.name, pname.name), help);
+                let help = did_you_mean(&pname.name, known.iter().copied()).or_else(|| {
+                    Some(if known.is_empty() {
+                        format!("`{}` has no ports", m.name)
+                    } else {
+                        format!("its ports are: {}", known.join(", "))
+                    })
+                });
+                self.error_help(
+                    "unknown-port",
+                    file,
+                    pname.span.clone(),
+                    format!("`{}` has no port `{}`", m.name, pname.name),
+                    help,
+                );
                 continue;
             };
             params.push((ps.name.to_string(), source_text(ast)));
@@ -504,40 +753,81 @@ impl<'a, W> Compiler<'a, W> {
                     "missing-port",
                     file,
                     type_name.span.clone(),
-                    format!("`{}` is missing required port `{}` ({}: {})", m.name, ps.name, ps.ty, ps.doc),
+                    format!(
+                        "`{}` is missing required port `{}` ({}: {})",
+                        m.name, ps.name, ps.ty, ps.doc
+                    ),
                 ),
                 None => bindings.push((ps.name, Binding::Unset)),
             }
         }
         let index = self.leaves.len() as u32;
-        let id = self.push(Op::Leaf { index, kind: m.kind }, m.kind, m.name, spec, decl, parent, path);
+        let id = self.push(
+            Op::Leaf {
+                index,
+                kind: m.kind,
+            },
+            m.kind,
+            m.name,
+            spec,
+            &at,
+        );
         self.nodes[id as usize].is_async = m.is_async;
         self.info[id as usize].params = params;
         if self.diags.len() > before {
             return None;
         }
-        match (nt.factory)(&PortBindings { manifest: m, bindings: &bindings }) {
+        match (nt.factory)(&PortBindings {
+            manifest: m,
+            bindings: &bindings,
+        }) {
             Ok(leaf) => self.leaves.push(leaf),
             Err(e) => {
-                self.error("build", file, spec.span.clone(), format!("cannot build `{}`: {e}", m.name));
+                self.error(
+                    "build",
+                    file,
+                    spec.span.clone(),
+                    format!("cannot build `{}`: {e}", m.name),
+                );
                 return None;
             }
         }
         Some(id)
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn subtree(&mut self, spec: &NodeSpec, tree: &Ident, remap: &[(Ident, Ast)], decl: &TreeDecl, scope: &mut Scope, parent: Option<u32>, path: String, depth: usize) -> Option<u32> {
-        let file = decl.file;
+    fn subtree(
+        &mut self,
+        spec: &NodeSpec,
+        tree: &Ident,
+        remap: &[(Ident, Ast)],
+        at: Place,
+        scope: &mut Scope,
+    ) -> Option<u32> {
+        let file = at.decl.file;
         let trees = self.trees;
         let Some((&sub_name, &sub)) = trees.get_key_value(tree.name.as_str()) else {
             let help = did_you_mean(&tree.name, trees.keys().copied());
-            self.error_help("unknown-tree", file, tree.span.clone(), format!("no tree named `{}` in this file or its includes", tree.name), help);
+            self.error_help(
+                "unknown-tree",
+                file,
+                tree.span.clone(),
+                format!("no tree named `{}` in this file or its includes", tree.name),
+                help,
+            );
             return None;
         };
         if let Some(i) = self.stack.iter().position(|t| *t == sub_name) {
-            let chain: Vec<&str> = self.stack[i..].iter().copied().chain(std::iter::once(sub_name)).collect();
-            self.error("subtree-cycle", file, tree.span.clone(), format!("subtree cycle: {}", chain.join(" → ")));
+            let chain: Vec<&str> = self.stack[i..]
+                .iter()
+                .copied()
+                .chain(std::iter::once(sub_name))
+                .collect();
+            self.error(
+                "subtree-cycle",
+                file,
+                tree.span.clone(),
+                format!("subtree cycle: {}", chain.join(" → ")),
+            );
             return None;
         }
         let n = self.instances.entry(sub_name).or_insert(0);
@@ -559,12 +849,21 @@ impl<'a, W> Compiler<'a, W> {
             inner.keys.remove(&key.name);
             inner.remapped.insert(key.name.clone(), s);
         }
-        let id = self.push(Op::SubTree, NodeKind::SubTree, "SubTree", spec, decl, parent, path.clone());
-        self.info[id as usize].params = remap.iter().map(|(k, a)| (k.name.clone(), source_text(a))).collect();
+        let id = self.push(Op::SubTree, NodeKind::SubTree, "SubTree", spec, &at);
+        self.info[id as usize].params = remap
+            .iter()
+            .map(|(k, a)| (k.name.clone(), source_text(a)))
+            .collect();
         self.stack.push(sub_name);
         let root = sub.root.as_ref().and_then(|r| {
             let seg = Self::label(r).to_string();
-            self.node(r, sub, &mut inner, Some(id), format!("{path}/{seg}"), depth + 1)
+            let place = Place {
+                decl: sub,
+                parent: Some(id),
+                path: format!("{}/{seg}", at.path),
+                depth: at.depth + 1,
+            };
+            self.node(r, place, &mut inner)
         });
         self.initials(sub, &mut inner);
         self.stack.pop();
@@ -572,7 +871,13 @@ impl<'a, W> Compiler<'a, W> {
         for (key, ast) in remap {
             if !used.contains(key.name.as_str()) {
                 let help = did_you_mean(&key.name, used.iter().copied());
-                self.error_help("unknown-remap", file, key.span.clone(), format!("tree `{sub_name}` uses no blackboard key `{}`", key.name), help);
+                self.error_help(
+                    "unknown-remap",
+                    file,
+                    key.span.clone(),
+                    format!("tree `{sub_name}` uses no blackboard key `{}`", key.name),
+                    help,
+                );
                 continue;
             }
             if key_ref(ast).is_none() {
@@ -583,7 +888,12 @@ impl<'a, W> Compiler<'a, W> {
                         self.bb.set_initial(slot, v);
                         self.uses[slot.0 as usize].written = true;
                     }
-                    Err(e) => self.error("port-type", file, ast.span.clone(), format!("`{}` of tree `{sub_name}`: {e}", key.name)),
+                    Err(e) => self.error(
+                        "port-type",
+                        file,
+                        ast.span.clone(),
+                        format!("`{}` of tree `{sub_name}`: {e}", key.name),
+                    ),
                 }
             }
         }
@@ -600,7 +910,10 @@ fn source_text(ast: &Ast) -> String {
         AstKind::Int(i) => i.to_string(),
         AstKind::Float(f) => format!("{f:?}"),
         AstKind::Bool(b) => b.to_string(),
-        AstKind::List(items) => format!("[{}]", items.iter().map(source_text).collect::<Vec<_>>().join(", ")),
+        AstKind::List(items) => format!(
+            "[{}]",
+            items.iter().map(source_text).collect::<Vec<_>>().join(", ")
+        ),
         k => k.describe(),
     }
 }
@@ -635,7 +948,9 @@ fn decorator_name(d: &DecoratorKind) -> &'static str {
 pub(crate) fn referenced_trees<'a>(decls: impl Iterator<Item = &'a TreeDecl>) -> HashSet<&'a str> {
     fn walk<'a>(n: &'a NodeSpec, out: &mut HashSet<&'a str>) {
         match &n.kind {
-            SpecKind::Control(_, c) | SpecKind::Parallel { children: c, .. } => c.iter().for_each(|c| walk(c, out)),
+            SpecKind::Control(_, c) | SpecKind::Parallel { children: c, .. } => {
+                c.iter().for_each(|c| walk(c, out))
+            }
             SpecKind::Switch { cases, default, .. } => {
                 cases.iter().for_each(|(_, c)| walk(c, out));
                 if let Some(d) = default {

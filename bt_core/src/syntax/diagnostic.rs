@@ -35,12 +35,36 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     /// An error.
-    pub fn error(code: &'static str, file: FileId, span: Range<usize>, message: impl Into<String>) -> Self {
-        Diagnostic { severity: Severity::Error, code, file, span, message: message.into(), help: None }
+    pub fn error(
+        code: &'static str,
+        file: FileId,
+        span: Range<usize>,
+        message: impl Into<String>,
+    ) -> Self {
+        Diagnostic {
+            severity: Severity::Error,
+            code,
+            file,
+            span,
+            message: message.into(),
+            help: None,
+        }
     }
     /// A warning.
-    pub fn warning(code: &'static str, file: FileId, span: Range<usize>, message: impl Into<String>) -> Self {
-        Diagnostic { severity: Severity::Warning, code, file, span, message: message.into(), help: None }
+    pub fn warning(
+        code: &'static str,
+        file: FileId,
+        span: Range<usize>,
+        message: impl Into<String>,
+    ) -> Self {
+        Diagnostic {
+            severity: Severity::Warning,
+            code,
+            file,
+            span,
+            message: message.into(),
+            help: None,
+        }
     }
     /// Attach a suggestion.
     pub fn with_help(mut self, help: impl Into<String>) -> Self {
@@ -67,11 +91,25 @@ impl Diagnostic {
             Severity::Error => "error",
             Severity::Warning => "warning",
         };
-        let mut out = format!("{}:{line}:{col}: {kind}[{}]: {}\n", f.path.display(), self.code, self.message);
+        let mut out = format!(
+            "{}:{line}:{col}: {kind}[{}]: {}\n",
+            f.path.display(),
+            self.code,
+            self.message
+        );
         let text = f.line_text(line);
-        let width = f.text.get(self.span.clone()).map(|s| s.chars().take_while(|c| *c != '\n').count()).unwrap_or(1);
+        let width = f
+            .text
+            .get(self.span.clone())
+            .map(|s| s.chars().take_while(|c| *c != '\n').count())
+            .unwrap_or(1);
         let _ = writeln!(out, "{line:>5} | {text}");
-        let _ = writeln!(out, "      | {}{}", " ".repeat(col - 1), "^".repeat(width.max(1)));
+        let _ = writeln!(
+            out,
+            "      | {}{}",
+            " ".repeat(col - 1),
+            "^".repeat(width.max(1))
+        );
         if let Some(h) = &self.help {
             let _ = writeln!(out, "      = help: {h}");
         }

@@ -45,7 +45,10 @@ impl MemoryProvider {
 
 impl SourceProvider for MemoryProvider {
     fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
-        self.files.get(&normalize(path)).cloned().ok_or_else(|| io::Error::new(io::ErrorKind::NotFound, "no such file"))
+        self.files
+            .get(&normalize(path))
+            .cloned()
+            .ok_or_else(|| io::Error::new(io::ErrorKind::NotFound, "no such file"))
     }
 }
 
@@ -78,9 +81,20 @@ pub struct FileSet {
 
 /// Read `root` and, transitively, its includes. Never fails: problems become diagnostics.
 pub fn read_file_set(provider: &dyn SourceProvider, root: &Path, leaf_names: &[&str]) -> FileSet {
-    let mut set = FileSet { sources: Sources::default(), models: Vec::new(), diags: Vec::new() };
+    let mut set = FileSet {
+        sources: Sources::default(),
+        models: Vec::new(),
+        diags: Vec::new(),
+    };
     let mut stack = Vec::new();
-    read_one(provider, &normalize(root), None, &mut stack, &mut set, leaf_names);
+    read_one(
+        provider,
+        &normalize(root),
+        None,
+        &mut stack,
+        &mut set,
+        leaf_names,
+    );
     set
 }
 
@@ -94,8 +108,17 @@ fn read_one(
 ) {
     if let Some(i) = stack.iter().position(|p| p == path) {
         if let Some((file, span)) = from {
-            let chain: Vec<String> = stack[i..].iter().chain(std::iter::once(&path.to_path_buf())).map(|p| p.display().to_string()).collect();
-            set.diags.push(Diagnostic::error("include-cycle", file, span, format!("include cycle: {}", chain.join(" → "))));
+            let chain: Vec<String> = stack[i..]
+                .iter()
+                .chain(std::iter::once(&path.to_path_buf()))
+                .map(|p| p.display().to_string())
+                .collect();
+            set.diags.push(Diagnostic::error(
+                "include-cycle",
+                file,
+                span,
+                format!("include cycle: {}", chain.join(" → ")),
+            ));
         }
         return;
     }
@@ -106,10 +129,20 @@ fn read_one(
         Ok(b) => b,
         Err(e) => {
             match from {
-                Some((file, span)) => set.diags.push(Diagnostic::error("include", file, span, format!("cannot read included file {}: {e}", path.display()))),
+                Some((file, span)) => set.diags.push(Diagnostic::error(
+                    "include",
+                    file,
+                    span,
+                    format!("cannot read included file {}: {e}", path.display()),
+                )),
                 None => {
                     let id = set.sources.add(path.to_path_buf(), String::new());
-                    set.diags.push(Diagnostic::error("io", id, 0..0, format!("cannot read {}: {e}", path.display())));
+                    set.diags.push(Diagnostic::error(
+                        "io",
+                        id,
+                        0..0,
+                        format!("cannot read {}: {e}", path.display()),
+                    ));
                 }
             }
             return;
@@ -124,23 +157,41 @@ fn read_one(
     };
     let id = set.sources.add(path.to_path_buf(), text);
     if let Some(at) = bad_utf8 {
-        set.diags.push(Diagnostic::error("encoding", id, at..at, "the file is not valid UTF-8 here; tree files must be UTF-8 text"));
+        set.diags.push(Diagnostic::error(
+            "encoding",
+            id,
+            at..at,
+            "the file is not valid UTF-8 here; tree files must be UTF-8 text",
+        ));
         return;
     }
     let ast = match parse(&set.sources.get(id).text) {
         Ok(a) => a,
         Err(e) => {
-            set.diags.push(Diagnostic::error("syntax", id, e.span, e.message));
+            set.diags
+                .push(Diagnostic::error("syntax", id, e.span, e.message));
             return;
         }
     };
-    let model = ModelReader { file: id, diags: &mut set.diags, leaf_names }.file(&ast);
+    let model = ModelReader {
+        file: id,
+        diags: &mut set.diags,
+        leaf_names,
+    }
+    .file(&ast);
     let includes = model.includes.clone();
     set.models.push((id, model));
     stack.push(path.to_path_buf());
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     for (inc, span) in includes {
-        read_one(provider, &normalize(&dir.join(&inc)), Some((id, span)), stack, set, leaf_names);
+        read_one(
+            provider,
+            &normalize(&dir.join(&inc)),
+            Some((id, span)),
+            stack,
+            set,
+            leaf_names,
+        );
     }
     stack.pop();
 }

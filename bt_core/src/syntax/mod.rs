@@ -44,15 +44,22 @@ impl Report {
     }
     /// The errors.
     pub fn errors(&self) -> impl Iterator<Item = &Diagnostic> {
-        self.diagnostics.iter().filter(|d| d.severity == Severity::Error)
+        self.diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
     }
     /// The warnings.
     pub fn warnings(&self) -> impl Iterator<Item = &Diagnostic> {
-        self.diagnostics.iter().filter(|d| d.severity == Severity::Warning)
+        self.diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Warning)
     }
     /// All findings rendered as plain text.
     pub fn render(&self) -> String {
-        self.diagnostics.iter().map(|d| d.render(&self.sources)).collect()
+        self.diagnostics
+            .iter()
+            .map(|d| d.render(&self.sources))
+            .collect()
     }
 }
 
@@ -79,7 +86,12 @@ pub fn validate<W>(registry: &Registry<W>, provider: &dyn SourceProvider, path: 
 }
 
 /// Validate, then build tree `tree` (or the file's `main`).
-pub fn load<W>(registry: &Registry<W>, provider: &dyn SourceProvider, path: &Path, tree: Option<&str>) -> Result<Loaded<W>, LoadError> {
+pub fn load<W>(
+    registry: &Registry<W>,
+    provider: &dyn SourceProvider,
+    path: &Path,
+    tree: Option<&str>,
+) -> Result<Loaded<W>, LoadError> {
     match run(registry, provider, path, Some(tree)) {
         (Some(tree), report) => Ok(Loaded { tree, report }),
         (None, report) => Err(LoadError { report }),
@@ -87,7 +99,10 @@ pub fn load<W>(registry: &Registry<W>, provider: &dyn SourceProvider, path: &Pat
 }
 
 /// Load a tree file from disk.
-pub fn load_file<W>(registry: &Registry<W>, path: impl AsRef<Path>) -> Result<Loaded<W>, LoadError> {
+pub fn load_file<W>(
+    registry: &Registry<W>,
+    path: impl AsRef<Path>,
+) -> Result<Loaded<W>, LoadError> {
     load(registry, &FsProvider, path.as_ref(), None)
 }
 
@@ -98,7 +113,12 @@ pub fn load_str<W>(registry: &Registry<W>, name: &str, text: &str) -> Result<Loa
 }
 
 /// `want`: None = validate only; Some(None) = build main; Some(Some(t)) = build tree t.
-fn run<W>(registry: &Registry<W>, provider: &dyn SourceProvider, path: &Path, want: Option<Option<&str>>) -> (Option<Tree<W>>, Report) {
+fn run<W>(
+    registry: &Registry<W>,
+    provider: &dyn SourceProvider,
+    path: &Path,
+    want: Option<Option<&str>>,
+) -> (Option<Tree<W>>, Report) {
     let leaf_names: Vec<&str> = registry.names().collect();
     let set = files::read_file_set(provider, path, &leaf_names);
     let mut diags = set.diags;
@@ -108,19 +128,35 @@ fn run<W>(registry: &Registry<W>, provider: &dyn SourceProvider, path: &Path, wa
         for t in &m.trees {
             if let Some(prev) = trees.get(t.name.as_str()) {
                 let at = set.sources.location(prev.file, &prev.name_span);
-                diags.push(Diagnostic::error("duplicate-tree", t.file, t.name_span.clone(), format!("tree `{}` is already defined at {at}", t.name)));
+                diags.push(Diagnostic::error(
+                    "duplicate-tree",
+                    t.file,
+                    t.name_span.clone(),
+                    format!("tree `{}` is already defined at {at}", t.name),
+                ));
                 continue;
             }
             trees.insert(&t.name, t);
             order.push(t);
         }
     }
-    let main = set.models.first().and_then(|(id, m)| m.main.as_ref().map(|mn| (*id, mn)));
+    let main = set
+        .models
+        .first()
+        .and_then(|(id, m)| m.main.as_ref().map(|mn| (*id, mn)));
     if let Some((file, (name, span))) = main
         && !trees.contains_key(name.as_str())
     {
         let help = suggest::did_you_mean(name, trees.keys().copied());
-        diags.push(Diagnostic::error("unknown-tree", file, span.clone(), format!("main tree `{name}` is not defined")).with_help_opt(help));
+        diags.push(
+            Diagnostic::error(
+                "unknown-tree",
+                file,
+                span.clone(),
+                format!("main tree `{name}` is not defined"),
+            )
+            .with_help_opt(help),
+        );
     }
     let referenced = referenced_trees(order.iter().copied());
     let mut built = None;
@@ -134,16 +170,37 @@ fn run<W>(registry: &Registry<W>, provider: &dyn SourceProvider, path: &Path, wa
     {
         let file = set.models.first().map(|(id, _)| *id).unwrap_or(FileId(0));
         let help = suggest::did_you_mean(t, trees.keys().copied());
-        diags.push(Diagnostic::error("unknown-tree", file, 0..0, format!("no tree named `{t}` in this file")).with_help_opt(help));
+        diags.push(
+            Diagnostic::error(
+                "unknown-tree",
+                file,
+                0..0,
+                format!("no tree named `{t}` in this file"),
+            )
+            .with_help_opt(help),
+        );
     }
     if want.is_some() && target.is_none() && !set.models.is_empty() {
         let file = set.models[0].0;
-        diags.push(Diagnostic::error("no-main", file, 0..0, "the file has no `main` tree to run").with_help("add `main: \"tree_name\"` to the TreeFile"));
+        diags.push(
+            Diagnostic::error("no-main", file, 0..0, "the file has no `main` tree to run")
+                .with_help("add `main: \"tree_name\"` to the TreeFile"),
+        );
     }
-    for t in &order {
-        let keep = target == Some(t.name.as_str());
+    // The tree to run is built first; every other tree is then built on its own so that
+    // unused trees are checked too. A file whose trees explode in size stops early.
+    let mut made = 0;
+    let keep_first = order.iter().position(|t| target == Some(t.name.as_str()));
+    let rest = (0..order.len()).filter(|i| Some(*i) != keep_first);
+    for i in keep_first.into_iter().chain(rest) {
+        let t = order[i];
+        if made > 2 * compile::MAX_NODES {
+            break;
+        }
+        let keep = Some(i) == keep_first;
         let warn = keep || !referenced.contains(t.name.as_str());
-        let (tree, d) = Compiler::new(registry, &trees, &set.sources).build(&t.name, warn);
+        let (tree, d, n) = Compiler::new(registry, &trees, &set.sources).build(&t.name, warn);
+        made += n;
         diags.extend(d);
         if keep {
             built = tree;
@@ -151,11 +208,14 @@ fn run<W>(registry: &Registry<W>, provider: &dyn SourceProvider, path: &Path, wa
     }
     let mut seen = HashSet::new();
     diags.retain(|d| seen.insert((d.file, d.span.clone(), d.message.clone())));
-    diags.sort_by(|a, b| (a.file, a.span.start, a.severity).cmp(&(b.file, b.span.start, b.severity)));
+    diags.sort_by_key(|d| (d.file, d.span.start, d.severity));
     let report = Report {
         sources: set.sources,
         diagnostics: diags,
-        trees: order.iter().map(|t| (t.name.clone(), t.doc.clone())).collect(),
+        trees: order
+            .iter()
+            .map(|t| (t.name.clone(), t.doc.clone()))
+            .collect(),
         main: main.map(|(_, (n, _))| n.clone()),
     };
     let built = if report.has_errors() { None } else { built };

@@ -98,15 +98,30 @@ pub enum SpecKind {
     /// Sequence, Fallback, … with children.
     Control(ControlKind, Vec<NodeSpec>),
     /// Parallel with optional thresholds (value, span).
-    Parallel { success: Option<(u32, Range<usize>)>, failure: Option<(u32, Range<usize>)>, children: Vec<NodeSpec> },
+    Parallel {
+        success: Option<(u32, Range<usize>)>,
+        failure: Option<(u32, Range<usize>)>,
+        children: Vec<NodeSpec>,
+    },
     /// Switch on a key.
-    Switch { key: (String, Range<usize>), cases: Vec<(Ast, NodeSpec)>, default: Option<Box<NodeSpec>> },
+    Switch {
+        key: (String, Range<usize>),
+        cases: Vec<(Ast, NodeSpec)>,
+        default: Option<Box<NodeSpec>>,
+    },
     /// A decorator and its child.
     Decorator(DecoratorKind, Box<NodeSpec>),
     /// An action or condition of a registered type.
-    Leaf { kind: NodeKind, type_name: Ident, ports: Vec<(Ident, Ast)> },
+    Leaf {
+        kind: NodeKind,
+        type_name: Ident,
+        ports: Vec<(Ident, Ast)>,
+    },
     /// A reference to another tree.
-    SubTree { tree: Ident, remap: Vec<(Ident, Ast)> },
+    SubTree {
+        tree: Ident,
+        remap: Vec<(Ident, Ast)>,
+    },
     /// Something already reported as an error; kept so siblings are still checked.
     Invalid,
 }
@@ -126,11 +141,19 @@ const TREE_FIELDS: &[&str] = &["doc", "blackboard", "root"];
 
 impl ModelReader<'_> {
     fn error(&mut self, code: &'static str, span: Range<usize>, msg: impl Into<String>) {
-        self.diags.push(Diagnostic::error(code, self.file, span, msg));
+        self.diags
+            .push(Diagnostic::error(code, self.file, span, msg));
     }
 
-    fn error_help(&mut self, code: &'static str, span: Range<usize>, msg: impl Into<String>, help: Option<String>) {
-        self.diags.push(Diagnostic::error(code, self.file, span, msg).with_help_opt(help));
+    fn error_help(
+        &mut self,
+        code: &'static str,
+        span: Range<usize>,
+        msg: impl Into<String>,
+        help: Option<String>,
+    ) {
+        self.diags
+            .push(Diagnostic::error(code, self.file, span, msg).with_help_opt(help));
     }
 
     /// Read the top-level `TreeFile(..)`.
@@ -140,12 +163,19 @@ impl ModelReader<'_> {
             self.error(
                 "file-shape",
                 ast.span.clone(),
-                format!("expected `TreeFile(include: [..], main: \"..\", trees: {{..}})`, found {}", ast.kind.describe()),
+                format!(
+                    "expected `TreeFile(include: [..], main: \"..\", trees: {{..}})`, found {}",
+                    ast.kind.describe()
+                ),
             );
             return model;
         };
         if let Some(n) = name.as_ref().filter(|n| n.name != "TreeFile") {
-            self.error("file-shape", n.span.clone(), format!("expected `TreeFile(..)`, found `{}(..)`", n.name));
+            self.error(
+                "file-shape",
+                n.span.clone(),
+                format!("expected `TreeFile(..)`, found `{}(..)`", n.name),
+            );
         }
         let mut seen_trees = false;
         for (field, value) in fields {
@@ -154,16 +184,30 @@ impl ModelReader<'_> {
                     AstKind::List(items) => {
                         for it in items {
                             match &it.kind {
-                                AstKind::Str(s) => model.includes.push((s.clone(), it.span.clone())),
-                                k => self.error("file-shape", it.span.clone(), format!("expected a file path string, found {}", k.describe())),
+                                AstKind::Str(s) => {
+                                    model.includes.push((s.clone(), it.span.clone()))
+                                }
+                                k => self.error(
+                                    "file-shape",
+                                    it.span.clone(),
+                                    format!("expected a file path string, found {}", k.describe()),
+                                ),
                             }
                         }
                     }
-                    k => self.error("file-shape", value.span.clone(), format!("`include` expects a list of paths, found {}", k.describe())),
+                    k => self.error(
+                        "file-shape",
+                        value.span.clone(),
+                        format!("`include` expects a list of paths, found {}", k.describe()),
+                    ),
                 },
                 "main" => match &value.kind {
                     AstKind::Str(s) => model.main = Some((s.clone(), value.span.clone())),
-                    k => self.error("file-shape", value.span.clone(), format!("`main` expects a tree name string, found {}", k.describe())),
+                    k => self.error(
+                        "file-shape",
+                        value.span.clone(),
+                        format!("`main` expects a tree name string, found {}", k.describe()),
+                    ),
                 },
                 "trees" => {
                     seen_trees = true;
@@ -172,25 +216,42 @@ impl ModelReader<'_> {
                 other => self.error_help(
                     "file-shape",
                     field.span.clone(),
-                    format!("unknown field `{other}` of TreeFile; expected one of include, main, trees"),
+                    format!(
+                        "unknown field `{other}` of TreeFile; expected one of include, main, trees"
+                    ),
                     did_you_mean(other, FILE_FIELDS.iter().copied()),
                 ),
             }
         }
         if !seen_trees {
-            self.error("file-shape", ast.span.start..ast.span.start + 8.min(ast.span.len()), "TreeFile has no `trees: {..}` field");
+            self.error(
+                "file-shape",
+                ast.span.start..ast.span.start + 8.min(ast.span.len()),
+                "TreeFile has no `trees: {..}` field",
+            );
         }
         model
     }
 
     fn trees(&mut self, value: &Ast, model: &mut FileModel) {
         let AstKind::Map(entries) = &value.kind else {
-            self.error("file-shape", value.span.clone(), format!("`trees` expects a map of name: Tree(..), found {}", value.kind.describe()));
+            self.error(
+                "file-shape",
+                value.span.clone(),
+                format!(
+                    "`trees` expects a map of name: Tree(..), found {}",
+                    value.kind.describe()
+                ),
+            );
             return;
         };
         for (k, v) in entries {
             let AstKind::Str(name) = &k.kind else {
-                self.error("file-shape", k.span.clone(), format!("a tree name must be a string, found {}", k.kind.describe()));
+                self.error(
+                    "file-shape",
+                    k.span.clone(),
+                    format!("a tree name must be a string, found {}", k.kind.describe()),
+                );
                 continue;
             };
             model.trees.push(self.tree(name, k.span.clone(), v));
@@ -198,31 +259,70 @@ impl ModelReader<'_> {
     }
 
     fn tree(&mut self, name: &str, name_span: Range<usize>, v: &Ast) -> TreeDecl {
-        let mut decl = TreeDecl { name: name.to_string(), name_span, file: self.file, doc: String::new(), blackboard: Vec::new(), root: None };
+        let mut decl = TreeDecl {
+            name: name.to_string(),
+            name_span,
+            file: self.file,
+            doc: String::new(),
+            blackboard: Vec::new(),
+            root: None,
+        };
         let AstKind::Struct(tag, fields) = &v.kind else {
-            self.error("file-shape", v.span.clone(), format!("expected `Tree(doc: \"..\", blackboard: {{..}}, root: ..)`, found {}", v.kind.describe()));
+            self.error(
+                "file-shape",
+                v.span.clone(),
+                format!(
+                    "expected `Tree(doc: \"..\", blackboard: {{..}}, root: ..)`, found {}",
+                    v.kind.describe()
+                ),
+            );
             return decl;
         };
         if let Some(t) = tag.as_ref().filter(|t| t.name != "Tree") {
-            self.error("file-shape", t.span.clone(), format!("expected `Tree(..)`, found `{}(..)`", t.name));
+            self.error(
+                "file-shape",
+                t.span.clone(),
+                format!("expected `Tree(..)`, found `{}(..)`", t.name),
+            );
         }
         let mut has_root = false;
         for (field, value) in fields {
             match field.name.as_str() {
                 "doc" => match &value.kind {
                     AstKind::Str(s) => decl.doc = s.clone(),
-                    k => self.error("file-shape", value.span.clone(), format!("`doc` expects a string, found {}", k.describe())),
+                    k => self.error(
+                        "file-shape",
+                        value.span.clone(),
+                        format!("`doc` expects a string, found {}", k.describe()),
+                    ),
                 },
                 "blackboard" => match &value.kind {
                     AstKind::Map(entries) => {
                         for (k, v) in entries {
                             match &k.kind {
-                                AstKind::Str(key) => decl.blackboard.push((key.clone(), k.span.clone(), v.clone())),
-                                kk => self.error("file-shape", k.span.clone(), format!("a blackboard key must be a string, found {}", kk.describe())),
+                                AstKind::Str(key) => {
+                                    decl.blackboard
+                                        .push((key.clone(), k.span.clone(), v.clone()))
+                                }
+                                kk => self.error(
+                                    "file-shape",
+                                    k.span.clone(),
+                                    format!(
+                                        "a blackboard key must be a string, found {}",
+                                        kk.describe()
+                                    ),
+                                ),
                             }
                         }
                     }
-                    k => self.error("file-shape", value.span.clone(), format!("`blackboard` expects a map of key: value, found {}", k.describe())),
+                    k => self.error(
+                        "file-shape",
+                        value.span.clone(),
+                        format!(
+                            "`blackboard` expects a map of key: value, found {}",
+                            k.describe()
+                        ),
+                    ),
                 },
                 "root" => {
                     has_root = true;
@@ -231,19 +331,29 @@ impl ModelReader<'_> {
                 other => self.error_help(
                     "file-shape",
                     field.span.clone(),
-                    format!("unknown field `{other}` of Tree; expected one of doc, blackboard, root"),
+                    format!(
+                        "unknown field `{other}` of Tree; expected one of doc, blackboard, root"
+                    ),
                     did_you_mean(other, TREE_FIELDS.iter().copied()),
                 ),
             }
         }
         if !has_root {
-            self.error("file-shape", v.span.start..v.span.start + 4.min(v.span.len()), format!("tree '{name}' has no `root` node"));
+            self.error(
+                "file-shape",
+                v.span.start..v.span.start + 4.min(v.span.len()),
+                format!("tree '{name}' has no `root` node"),
+            );
         }
         decl
     }
 
     fn invalid(span: Range<usize>) -> NodeSpec {
-        NodeSpec { span, name: None, kind: SpecKind::Invalid }
+        NodeSpec {
+            span,
+            name: None,
+            kind: SpecKind::Invalid,
+        }
     }
 
     /// Read one node.
@@ -251,9 +361,18 @@ impl ModelReader<'_> {
         let span = ast.span.clone();
         let (tag, items) = match &ast.kind {
             AstKind::Tuple(Some(tag), items) => (tag, items.as_slice()),
-            AstKind::Struct(Some(tag), _) if tag.name == "Parallel" || tag.name == "Switch" => return self.struct_node(ast, tag),
+            AstKind::Struct(Some(tag), _) if tag.name == "Parallel" || tag.name == "Switch" => {
+                return self.struct_node(ast, tag);
+            }
             AstKind::Struct(Some(tag), _) => {
-                self.error("node-shape", tag.span.clone(), format!("`{}` takes positional arguments, not named fields", tag.name));
+                self.error(
+                    "node-shape",
+                    tag.span.clone(),
+                    format!(
+                        "`{}` takes positional arguments, not named fields",
+                        tag.name
+                    ),
+                );
                 return Self::invalid(span);
             }
             AstKind::Name(tag) => (tag, &[][..]),
@@ -278,25 +397,62 @@ impl ModelReader<'_> {
         }
         match tag.name.as_str() {
             "Inverter" => self.decorator(tag, items, span, None, |_| Some(DecoratorKind::Inverter)),
-            "ForceSuccess" => self.decorator(tag, items, span, None, |_| Some(DecoratorKind::ForceSuccess)),
-            "ForceFailure" => self.decorator(tag, items, span, None, |_| Some(DecoratorKind::ForceFailure)),
+            "ForceSuccess" => self.decorator(tag, items, span, None, |_| {
+                Some(DecoratorKind::ForceSuccess)
+            }),
+            "ForceFailure" => self.decorator(tag, items, span, None, |_| {
+                Some(DecoratorKind::ForceFailure)
+            }),
             "RunOnce" => self.decorator(tag, items, span, None, |_| Some(DecoratorKind::RunOnce)),
-            "KeepRunningUntilFailure" => self.decorator(tag, items, span, None, |_| Some(DecoratorKind::KeepRunningUntilFailure)),
-            "Retry" => self.decorator(tag, items, span, Some("a number of attempts ≥ 1"), |a| count(a).map(DecoratorKind::Retry)),
-            "Repeat" => self.decorator(tag, items, span, Some("a number of repetitions ≥ 1"), |a| count(a).map(DecoratorKind::Repeat)),
-            "Timeout" => self.decorator(tag, items, span, Some("a duration such as \"30s\""), |a| duration(a).map(DecoratorKind::Timeout)),
-            "Delay" => self.decorator(tag, items, span, Some("a duration such as \"500ms\""), |a| duration(a).map(DecoratorKind::Delay)),
+            "KeepRunningUntilFailure" => self.decorator(tag, items, span, None, |_| {
+                Some(DecoratorKind::KeepRunningUntilFailure)
+            }),
+            "Retry" => self.decorator(tag, items, span, Some("a number of attempts ≥ 1"), |a| {
+                count(a).map(DecoratorKind::Retry)
+            }),
+            "Repeat" => self.decorator(
+                tag,
+                items,
+                span,
+                Some("a number of repetitions ≥ 1"),
+                |a| count(a).map(DecoratorKind::Repeat),
+            ),
+            "Timeout" => {
+                self.decorator(tag, items, span, Some("a duration such as \"30s\""), |a| {
+                    duration(a).map(DecoratorKind::Timeout)
+                })
+            }
+            "Delay" => self.decorator(
+                tag,
+                items,
+                span,
+                Some("a duration such as \"500ms\""),
+                |a| duration(a).map(DecoratorKind::Delay),
+            ),
             "Action" => self.leaf(NodeKind::Action, tag, items, span),
             "Condition" => self.leaf(NodeKind::Condition, tag, items, span),
             "SubTree" => self.subtree(tag, items, span),
             "Named" => self.named(tag, items, span),
             other => {
                 let help = if self.leaf_names.contains(&other) {
-                    Some(format!("`{other}` is a registered leaf: write Action(\"{other}\", {{..}}) or Condition(\"{other}\", {{..}})"))
+                    Some(format!(
+                        "`{other}` is a registered leaf: write Action(\"{other}\", {{..}}) or Condition(\"{other}\", {{..}})"
+                    ))
                 } else {
-                    did_you_mean(other, BUILTIN_SYNTAX.iter().copied().chain(self.leaf_names.iter().copied()))
+                    did_you_mean(
+                        other,
+                        BUILTIN_SYNTAX
+                            .iter()
+                            .copied()
+                            .chain(self.leaf_names.iter().copied()),
+                    )
                 };
-                self.error_help("unknown-node", tag.span.clone(), format!("unknown node type `{other}`"), help);
+                self.error_help(
+                    "unknown-node",
+                    tag.span.clone(),
+                    format!("unknown node type `{other}`"),
+                    help,
+                );
                 Self::invalid(span)
             }
         }
@@ -309,13 +465,26 @@ impl ModelReader<'_> {
         }
     }
 
-    fn control(&mut self, ck: ControlKind, tag: &Ident, items: &[Ast], span: Range<usize>) -> NodeSpec {
+    fn control(
+        &mut self,
+        ck: ControlKind,
+        tag: &Ident,
+        items: &[Ast],
+        span: Range<usize>,
+    ) -> NodeSpec {
         let name = &tag.name;
         let (children, list_span) = match items {
             [list] => match self.children(list) {
                 Some(c) => (c, list.span.clone()),
                 None => {
-                    self.error("node-shape", list.span.clone(), format!("{name} expects a list of children: {name}([a, b, ..]), found {}", list.kind.describe()));
+                    self.error(
+                        "node-shape",
+                        list.span.clone(),
+                        format!(
+                            "{name} expects a list of children: {name}([a, b, ..]), found {}",
+                            list.kind.describe()
+                        ),
+                    );
                     return Self::invalid(span);
                 }
             },
@@ -326,14 +495,26 @@ impl ModelReader<'_> {
         };
         let n = children.len();
         let bad = match ck {
-            ControlKind::IfThenElse => (!(2..=3).contains(&n)).then_some("2 or 3 children (condition, then, else)"),
-            ControlKind::WhileDoElse => (!(2..=3).contains(&n)).then_some("2 or 3 children (condition, do, else)"),
+            ControlKind::IfThenElse => {
+                (!(2..=3).contains(&n)).then_some("2 or 3 children (condition, then, else)")
+            }
+            ControlKind::WhileDoElse => {
+                (!(2..=3).contains(&n)).then_some("2 or 3 children (condition, do, else)")
+            }
             _ => (n == 0).then_some("at least one child"),
         };
         if let Some(expected) = bad {
-            self.error("child-count", list_span, format!("{name} takes {expected}, found {n}"));
+            self.error(
+                "child-count",
+                list_span,
+                format!("{name} takes {expected}, found {n}"),
+            );
         }
-        NodeSpec { span, name: None, kind: SpecKind::Control(ck, children) }
+        NodeSpec {
+            span,
+            name: None,
+            kind: SpecKind::Control(ck, children),
+        }
     }
 
     fn decorator(
@@ -349,25 +530,53 @@ impl ModelReader<'_> {
             (None, [child]) => (None, child),
             (Some(_), [arg, child]) => (Some(arg), child),
             (None, _) => {
-                self.error("child-count", tag.span.clone(), format!("{name} takes exactly one child: {name}(child), found {} arguments", items.len()));
+                self.error(
+                    "child-count",
+                    tag.span.clone(),
+                    format!(
+                        "{name} takes exactly one child: {name}(child), found {} arguments",
+                        items.len()
+                    ),
+                );
                 return Self::invalid(span);
             }
             (Some(p), _) => {
-                self.error("child-count", tag.span.clone(), format!("{name} takes {p} and one child: {name}(arg, child), found {} arguments", items.len()));
+                self.error(
+                    "child-count",
+                    tag.span.clone(),
+                    format!(
+                        "{name} takes {p} and one child: {name}(arg, child), found {} arguments",
+                        items.len()
+                    ),
+                );
                 return Self::invalid(span);
             }
         };
         let child = self.node(child);
         let Some(kind) = make(arg) else {
-            let arg = arg.map(|a| (a.span.clone(), a.kind.describe())).unwrap_or((tag.span.clone(), "nothing".into()));
+            let arg = arg
+                .map(|a| (a.span.clone(), a.kind.describe()))
+                .unwrap_or((tag.span.clone(), "nothing".into()));
             let detail = match (tag.name.as_str(), arg.1.as_str()) {
                 ("Timeout" | "Delay", "a string") => " (units: ns, us, ms, s, min, h)".to_string(),
                 _ => String::new(),
             };
-            self.error("bad-parameter", arg.0, format!("{name} expects {}{detail}, found {}", param.unwrap_or("nothing"), arg.1));
+            self.error(
+                "bad-parameter",
+                arg.0,
+                format!(
+                    "{name} expects {}{detail}, found {}",
+                    param.unwrap_or("nothing"),
+                    arg.1
+                ),
+            );
             return Self::invalid(span);
         };
-        NodeSpec { span, name: None, kind: SpecKind::Decorator(kind, Box::new(child)) }
+        NodeSpec {
+            span,
+            name: None,
+            kind: SpecKind::Decorator(kind, Box::new(child)),
+        }
     }
 
     fn leaf(&mut self, kind: NodeKind, tag: &Ident, items: &[Ast], span: Range<usize>) -> NodeSpec {
@@ -381,16 +590,34 @@ impl ModelReader<'_> {
             }
         };
         let AstKind::Str(type_name) = &type_ast.kind else {
-            self.error("node-shape", type_ast.span.clone(), format!("{what} expects the node type name as a string, found {}", type_ast.kind.describe()));
+            self.error(
+                "node-shape",
+                type_ast.span.clone(),
+                format!(
+                    "{what} expects the node type name as a string, found {}",
+                    type_ast.kind.describe()
+                ),
+            );
             return Self::invalid(span);
         };
-        let type_name = Ident { name: type_name.clone(), span: type_ast.span.clone() };
+        let type_name = Ident {
+            name: type_name.clone(),
+            span: type_ast.span.clone(),
+        };
         let ports = match ports_ast.map(|p| self.string_map(p, "ports")) {
             Some(Some(ports)) => ports,
             Some(None) => return Self::invalid(span),
             None => Vec::new(),
         };
-        NodeSpec { span, name: None, kind: SpecKind::Leaf { kind, type_name, ports } }
+        NodeSpec {
+            span,
+            name: None,
+            kind: SpecKind::Leaf {
+                kind,
+                type_name,
+                ports,
+            },
+        }
     }
 
     fn subtree(&mut self, tag: &Ident, items: &[Ast], span: Range<usize>) -> NodeSpec {
@@ -403,16 +630,30 @@ impl ModelReader<'_> {
             }
         };
         let AstKind::Str(tree) = &name_ast.kind else {
-            self.error("node-shape", name_ast.span.clone(), format!("SubTree expects the tree name as a string, found {}", name_ast.kind.describe()));
+            self.error(
+                "node-shape",
+                name_ast.span.clone(),
+                format!(
+                    "SubTree expects the tree name as a string, found {}",
+                    name_ast.kind.describe()
+                ),
+            );
             return Self::invalid(span);
         };
-        let tree = Ident { name: tree.clone(), span: name_ast.span.clone() };
+        let tree = Ident {
+            name: tree.clone(),
+            span: name_ast.span.clone(),
+        };
         let remap = match remap_ast.map(|r| self.string_map(r, "remapping")) {
             Some(Some(r)) => r,
             Some(None) => return Self::invalid(span),
             None => Vec::new(),
         };
-        NodeSpec { span, name: None, kind: SpecKind::SubTree { tree, remap } }
+        NodeSpec {
+            span,
+            name: None,
+            kind: SpecKind::SubTree { tree, remap },
+        }
     }
 
     fn named(&mut self, tag: &Ident, items: &[Ast], span: Range<usize>) -> NodeSpec {
@@ -425,7 +666,14 @@ impl ModelReader<'_> {
                     inner
                 }
                 _ => {
-                    self.error("node-shape", name.span.clone(), format!("Named expects a non-empty name without `/` first, found {}", name.kind.describe()));
+                    self.error(
+                        "node-shape",
+                        name.span.clone(),
+                        format!(
+                            "Named expects a non-empty name without `/` first, found {}",
+                            name.kind.describe()
+                        ),
+                    );
                     Self::invalid(span)
                 }
             },
@@ -439,27 +687,50 @@ impl ModelReader<'_> {
     /// `{"key": value, ..}` with string keys, duplicates reported.
     fn string_map(&mut self, ast: &Ast, what: &str) -> Option<Vec<(Ident, Ast)>> {
         let AstKind::Map(entries) = &ast.kind else {
-            self.error("node-shape", ast.span.clone(), format!("expected a map of {what} {{\"name\": value}}, found {}", ast.kind.describe()));
+            self.error(
+                "node-shape",
+                ast.span.clone(),
+                format!(
+                    "expected a map of {what} {{\"name\": value}}, found {}",
+                    ast.kind.describe()
+                ),
+            );
             return None;
         };
         let mut out: Vec<(Ident, Ast)> = Vec::new();
         for (k, v) in entries {
             let AstKind::Str(key) = &k.kind else {
-                self.error("node-shape", k.span.clone(), format!("{what} names must be strings, found {}", k.kind.describe()));
+                self.error(
+                    "node-shape",
+                    k.span.clone(),
+                    format!("{what} names must be strings, found {}", k.kind.describe()),
+                );
                 continue;
             };
             if out.iter().any(|(i, _)| &i.name == key) {
-                self.error("duplicate", k.span.clone(), format!("`{key}` is given twice"));
+                self.error(
+                    "duplicate",
+                    k.span.clone(),
+                    format!("`{key}` is given twice"),
+                );
                 continue;
             }
-            out.push((Ident { name: key.clone(), span: k.span.clone() }, v.clone()));
+            out.push((
+                Ident {
+                    name: key.clone(),
+                    span: k.span.clone(),
+                },
+                v.clone(),
+            ));
         }
         Some(out)
     }
 
     fn struct_node(&mut self, ast: &Ast, tag: &Ident) -> NodeSpec {
         let span = ast.span.clone();
-        let AstKind::Struct(_, fields) = &ast.kind else { return Self::invalid(span) };
+        let AstKind::Struct(_, fields) = &ast.kind else {
+            return Self::invalid(span);
+        };
         if tag.name == "Parallel" {
             let (mut success, mut failure, mut children) = (None, None, None);
             for (f, v) in fields {
@@ -482,22 +753,42 @@ impl ModelReader<'_> {
                 }
             }
             let Some((children, list_span)) = children else {
-                self.error("child-count", tag.span.clone(), "Parallel needs `children: [..]`");
+                self.error(
+                    "child-count",
+                    tag.span.clone(),
+                    "Parallel needs `children: [..]`",
+                );
                 return Self::invalid(span);
             };
             let n = children.len() as u32;
             if n == 0 {
-                self.error("child-count", list_span, "Parallel takes at least one child, found 0");
+                self.error(
+                    "child-count",
+                    list_span,
+                    "Parallel takes at least one child, found 0",
+                );
             }
             for (label, t) in [("success", &success), ("failure", &failure)] {
                 if let Some((k, s)) = t
                     && *k > n
                     && n > 0
                 {
-                    self.error("bad-parameter", s.clone(), format!("Parallel `{label}` threshold {k} is more than its {n} children"));
+                    self.error(
+                        "bad-parameter",
+                        s.clone(),
+                        format!("Parallel `{label}` threshold {k} is more than its {n} children"),
+                    );
                 }
             }
-            return NodeSpec { span, name: None, kind: SpecKind::Parallel { success, failure, children } };
+            return NodeSpec {
+                span,
+                name: None,
+                kind: SpecKind::Parallel {
+                    success,
+                    failure,
+                    children,
+                },
+            };
         }
         let (mut key, mut cases, mut default) = (None, Vec::new(), None);
         let mut saw_cases = false;
@@ -505,21 +796,38 @@ impl ModelReader<'_> {
             match f.name.as_str() {
                 "key" => match &v.kind {
                     AstKind::Str(s) => key = Some((s.clone(), v.span.clone())),
-                    k => self.error("bad-parameter", v.span.clone(), format!("Switch `key` expects a blackboard key \"{{key}}\", found {}", k.describe())),
+                    k => self.error(
+                        "bad-parameter",
+                        v.span.clone(),
+                        format!(
+                            "Switch `key` expects a blackboard key \"{{key}}\", found {}",
+                            k.describe()
+                        ),
+                    ),
                 },
                 "cases" => {
                     saw_cases = true;
                     match &v.kind {
                         AstKind::Map(entries) => {
                             for (k, node) in entries {
-                                if !matches!(k.kind, AstKind::Str(_) | AstKind::Int(_) | AstKind::Bool(_)) {
+                                if !matches!(
+                                    k.kind,
+                                    AstKind::Str(_) | AstKind::Int(_) | AstKind::Bool(_)
+                                ) {
                                     self.error("bad-parameter", k.span.clone(), format!("a Switch case must be a string, integer or bool, found {}", k.kind.describe()));
                                     continue;
                                 }
                                 cases.push((k.clone(), self.node(node)));
                             }
                         }
-                        k => self.error("node-shape", v.span.clone(), format!("Switch `cases` expects a map of value: node, found {}", k.describe())),
+                        k => self.error(
+                            "node-shape",
+                            v.span.clone(),
+                            format!(
+                                "Switch `cases` expects a map of value: node, found {}",
+                                k.describe()
+                            ),
+                        ),
                     }
                 }
                 "default" => default = Some(Box::new(self.node(v))),
@@ -532,13 +840,29 @@ impl ModelReader<'_> {
             }
         }
         let Some(key) = key else {
-            self.error("bad-parameter", tag.span.clone(), "Switch needs `key: \"{key}\"`");
+            self.error(
+                "bad-parameter",
+                tag.span.clone(),
+                "Switch needs `key: \"{key}\"`",
+            );
             return Self::invalid(span);
         };
         if !saw_cases || (cases.is_empty() && default.is_none()) {
-            self.error("child-count", tag.span.clone(), "Switch needs at least one case or a default");
+            self.error(
+                "child-count",
+                tag.span.clone(),
+                "Switch needs at least one case or a default",
+            );
         }
-        NodeSpec { span, name: None, kind: SpecKind::Switch { key, cases, default } }
+        NodeSpec {
+            span,
+            name: None,
+            kind: SpecKind::Switch {
+                key,
+                cases,
+                default,
+            },
+        }
     }
 }
 

@@ -25,13 +25,21 @@ pub struct SyntaxError {
 
 /// Parse a whole RON document holding one value.
 pub fn parse(text: &str) -> Result<Ast, SyntaxError> {
-    let mut p = Parser { s: text.as_bytes(), text, pos: 0, depth: 0 };
+    let mut p = Parser {
+        s: text.as_bytes(),
+        text,
+        pos: 0,
+        depth: 0,
+    };
     p.skip_ws()?;
     p.skip_attributes()?;
     let v = p.value()?;
     p.skip_ws()?;
     if p.pos < p.s.len() {
-        return Err(p.err_here(format!("expected the end of the file after the value, found {}", p.found())));
+        return Err(p.err_here(format!(
+            "expected the end of the file after the value, found {}",
+            p.found()
+        )));
     }
     Ok(v)
 }
@@ -49,7 +57,10 @@ impl Parser<'_> {
     }
 
     fn err(&self, span: Range<usize>, message: impl Into<String>) -> SyntaxError {
-        SyntaxError { span, message: message.into() }
+        SyntaxError {
+            span,
+            message: message.into(),
+        }
     }
 
     fn err_here(&self, message: impl Into<String>) -> SyntaxError {
@@ -58,7 +69,11 @@ impl Parser<'_> {
     }
 
     fn char_len(&self) -> usize {
-        self.text.get(self.pos..).and_then(|r| r.chars().next()).map(char::len_utf8).unwrap_or(0)
+        self.text
+            .get(self.pos..)
+            .and_then(|r| r.chars().next())
+            .map(char::len_utf8)
+            .unwrap_or(0)
     }
 
     fn found(&self) -> String {
@@ -86,7 +101,9 @@ impl Parser<'_> {
                     let mut level = 1;
                     while level > 0 {
                         match (self.peek(), self.s.get(self.pos + 1)) {
-                            (None, _) => return Err(self.err(start..start + 2, "unterminated block comment")),
+                            (None, _) => {
+                                return Err(self.err(start..start + 2, "unterminated block comment"));
+                            }
                             (Some(b'*'), Some(b'/')) => {
                                 level -= 1;
                                 self.pos += 2;
@@ -115,7 +132,10 @@ impl Parser<'_> {
                 }
             }
             if self.s.get(self.pos - 1) != Some(&b']') {
-                return Err(self.err(start..self.pos, "unterminated attribute, expected `#![enable(..)]`"));
+                return Err(self.err(
+                    start..self.pos,
+                    "unterminated attribute, expected `#![enable(..)]`",
+                ));
             }
             self.skip_ws()?;
         }
@@ -142,13 +162,27 @@ impl Parser<'_> {
             Some(b'(') => self.nested(|p| p.parens(start, None)),
             Some(b'"') => self.string(start),
             Some(b'\'') => self.char_lit(start),
-            Some(b'r') if matches!(self.s.get(self.pos + 1), Some(b'"' | b'#')) => self.raw_string(start),
-            Some(c) if c.is_ascii_digit() || c == b'-' || c == b'+' || c == b'.' => self.number(start),
+            Some(b'r') if matches!(self.s.get(self.pos + 1), Some(b'"' | b'#')) => {
+                self.raw_string(start)
+            }
+            Some(c) if c.is_ascii_digit() || c == b'-' || c == b'+' || c == b'.' => {
+                self.number(start)
+            }
             Some(c) if c.is_ascii_alphabetic() || c == b'_' => {
                 let id = self.ident();
                 match id.name.as_str() {
-                    "true" => return Ok(Ast { kind: AstKind::Bool(true), span: id.span }),
-                    "false" => return Ok(Ast { kind: AstKind::Bool(false), span: id.span }),
+                    "true" => {
+                        return Ok(Ast {
+                            kind: AstKind::Bool(true),
+                            span: id.span,
+                        });
+                    }
+                    "false" => {
+                        return Ok(Ast {
+                            kind: AstKind::Bool(false),
+                            span: id.span,
+                        });
+                    }
                     _ => {}
                 }
                 self.skip_ws()?;
@@ -156,14 +190,20 @@ impl Parser<'_> {
                     self.nested(|p| p.parens(start, Some(id)))
                 } else {
                     let span = id.span.clone();
-                    Ok(Ast { kind: AstKind::Name(id), span })
+                    Ok(Ast {
+                        kind: AstKind::Name(id),
+                        span,
+                    })
                 }
             }
             Some(_) => Err(self.err_here(format!("expected a value, found {}", self.found()))),
         }
     }
 
-    fn nested(&mut self, f: impl FnOnce(&mut Self) -> Result<Ast, SyntaxError>) -> Result<Ast, SyntaxError> {
+    fn nested(
+        &mut self,
+        f: impl FnOnce(&mut Self) -> Result<Ast, SyntaxError>,
+    ) -> Result<Ast, SyntaxError> {
         if self.depth >= MAX_DEPTH {
             return Err(self.err_here(format!("nesting deeper than {MAX_DEPTH} levels")));
         }
@@ -178,11 +218,19 @@ impl Parser<'_> {
         while matches!(self.peek(), Some(c) if c.is_ascii_alphanumeric() || c == b'_') {
             self.pos += 1;
         }
-        Ident { name: self.text[start..self.pos].to_string(), span: start..self.pos }
+        Ident {
+            name: self.text[start..self.pos].to_string(),
+            span: start..self.pos,
+        }
     }
 
     /// Items separated by commas, trailing comma allowed, until `close`.
-    fn items<T>(&mut self, close: u8, what: &str, mut item: impl FnMut(&mut Self) -> Result<T, SyntaxError>) -> Result<Vec<T>, SyntaxError> {
+    fn items<T>(
+        &mut self,
+        close: u8,
+        what: &str,
+        mut item: impl FnMut(&mut Self) -> Result<T, SyntaxError>,
+    ) -> Result<Vec<T>, SyntaxError> {
         let mut out = Vec::new();
         loop {
             self.skip_ws()?;
@@ -196,7 +244,11 @@ impl Parser<'_> {
                 Some(b',') => self.pos += 1,
                 Some(c) if c == close => {}
                 _ => {
-                    return Err(self.err_here(format!("expected `,` or `{}` after {what}, found {}", close as char, self.found())));
+                    return Err(self.err_here(format!(
+                        "expected `,` or `{}` after {what}, found {}",
+                        close as char,
+                        self.found()
+                    )));
                 }
             }
         }
@@ -205,7 +257,10 @@ impl Parser<'_> {
     fn list(&mut self, start: usize) -> Result<Ast, SyntaxError> {
         self.pos += 1;
         let items = self.items(b']', "a list item", |p| p.value())?;
-        Ok(Ast { kind: AstKind::List(items), span: start..self.pos })
+        Ok(Ast {
+            kind: AstKind::List(items),
+            span: start..self.pos,
+        })
     }
 
     fn map(&mut self, start: usize) -> Result<Ast, SyntaxError> {
@@ -216,7 +271,10 @@ impl Parser<'_> {
             let v = p.value()?;
             Ok((k, v))
         })?;
-        Ok(Ast { kind: AstKind::Map(entries), span: start..self.pos })
+        Ok(Ast {
+            kind: AstKind::Map(entries),
+            span: start..self.pos,
+        })
     }
 
     /// After `Name` or at `(`: named fields if the first item is `ident :`, else a tuple.
@@ -225,8 +283,15 @@ impl Parser<'_> {
         self.skip_ws()?;
         if self.peek() == Some(b')') {
             self.pos += 1;
-            let kind = if name.is_none() { AstKind::Unit } else { AstKind::Tuple(name, Vec::new()) };
-            return Ok(Ast { kind, span: start..self.pos });
+            let kind = if name.is_none() {
+                AstKind::Unit
+            } else {
+                AstKind::Tuple(name, Vec::new())
+            };
+            return Ok(Ast {
+                kind,
+                span: start..self.pos,
+            });
         }
         if self.starts_field() {
             let fields = self.items(b')', "a field", |p| {
@@ -239,10 +304,16 @@ impl Parser<'_> {
                 let v = p.value()?;
                 Ok((id, v))
             })?;
-            return Ok(Ast { kind: AstKind::Struct(name, fields), span: start..self.pos });
+            return Ok(Ast {
+                kind: AstKind::Struct(name, fields),
+                span: start..self.pos,
+            });
         }
         let items = self.items(b')', "a tuple item", |p| p.value())?;
-        Ok(Ast { kind: AstKind::Tuple(name, items), span: start..self.pos })
+        Ok(Ast {
+            kind: AstKind::Tuple(name, items),
+            span: start..self.pos,
+        })
     }
 
     fn starts_field(&self) -> bool {
@@ -268,7 +339,12 @@ impl Parser<'_> {
             };
             self.pos += c.len_utf8();
             match c {
-                '"' => return Ok(Ast { kind: AstKind::Str(out), span: start..self.pos }),
+                '"' => {
+                    return Ok(Ast {
+                        kind: AstKind::Str(out),
+                        span: start..self.pos,
+                    });
+                }
                 '\\' => out.push(self.escape()?),
                 c => out.push(c),
             }
@@ -277,7 +353,9 @@ impl Parser<'_> {
 
     fn escape(&mut self) -> Result<char, SyntaxError> {
         let at = self.pos - 1;
-        let Some(c) = self.peek() else { return Err(self.err(at..self.pos, "unterminated escape")) };
+        let Some(c) = self.peek() else {
+            return Err(self.err(at..self.pos, "unterminated escape"));
+        };
         self.pos += 1;
         Ok(match c {
             b'n' => '\n',
@@ -293,11 +371,18 @@ impl Parser<'_> {
                 while matches!(self.peek(), Some(c) if c.is_ascii_hexdigit()) {
                     self.pos += 1;
                 }
-                let code = u32::from_str_radix(&self.text[hs..self.pos], 16).ok().and_then(char::from_u32);
+                let code = u32::from_str_radix(&self.text[hs..self.pos], 16)
+                    .ok()
+                    .and_then(char::from_u32);
                 self.expect(b'}', "`}` closing a \\u{..} escape")?;
                 code.ok_or_else(|| self.err(at..self.pos, "invalid unicode escape"))?
             }
-            _ => return Err(self.err(at..self.pos, "unknown escape; expected one of \\n \\t \\r \\0 \\\\ \\\" \\' \\u{..}")),
+            _ => {
+                return Err(self.err(
+                    at..self.pos,
+                    "unknown escape; expected one of \\n \\t \\r \\0 \\\\ \\\" \\' \\u{..}",
+                ));
+            }
         })
     }
 
@@ -313,11 +398,16 @@ impl Parser<'_> {
         }
         self.pos += 1;
         let body = self.pos;
-        let close: String = std::iter::once('"').chain(std::iter::repeat_n('#', hashes)).collect();
+        let close: String = std::iter::once('"')
+            .chain(std::iter::repeat_n('#', hashes))
+            .collect();
         match self.text[body..].find(&close) {
             Some(i) => {
                 self.pos = body + i + close.len();
-                Ok(Ast { kind: AstKind::Str(self.text[body..body + i].to_string()), span: start..self.pos })
+                Ok(Ast {
+                    kind: AstKind::Str(self.text[body..body + i].to_string()),
+                    span: start..self.pos,
+                })
             }
             None => Err(self.err(start..body, "unterminated raw string")),
         }
@@ -340,7 +430,10 @@ impl Parser<'_> {
             return Err(self.err(start..self.pos, "expected `'` closing a char"));
         }
         self.pos += 1;
-        Ok(Ast { kind: AstKind::Str(c.to_string()), span: start..self.pos })
+        Ok(Ast {
+            kind: AstKind::Str(c.to_string()),
+            span: start..self.pos,
+        })
     }
 
     fn number(&mut self, start: usize) -> Result<Ast, SyntaxError> {
@@ -365,7 +458,10 @@ impl Parser<'_> {
                 .ok()
                 .map(|v| if negative { -v } else { v })
                 .ok_or_else(|| self.err(start..self.pos, "invalid or too large integer"))?;
-            return Ok(Ast { kind: AstKind::Int(v), span: start..self.pos });
+            return Ok(Ast {
+                kind: AstKind::Int(v),
+                span: start..self.pos,
+            });
         }
         let mut float = false;
         while let Some(c) = self.peek() {
@@ -386,12 +482,18 @@ impl Parser<'_> {
         let span = start..self.pos;
         if float {
             match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(Ast { kind: AstKind::Float(v), span }),
+                Ok(v) if v.is_finite() => Ok(Ast {
+                    kind: AstKind::Float(v),
+                    span,
+                }),
                 _ => Err(self.err(span, format!("invalid number `{text}`"))),
             }
         } else {
             match text.parse::<i64>() {
-                Ok(v) => Ok(Ast { kind: AstKind::Int(v), span }),
+                Ok(v) => Ok(Ast {
+                    kind: AstKind::Int(v),
+                    span,
+                }),
                 Err(_) => Err(self.err(span, format!("invalid or too large integer `{text}`"))),
             }
         }
@@ -423,7 +525,9 @@ mod tests {
     fn structures_and_spans() {
         let a = parse("/* c */ S(a: [1, 2,], b: {\"k\": T(1)}) // end").unwrap();
         assert_eq!(a.span, 8..37);
-        let AstKind::Struct(Some(name), fields) = a.kind else { panic!("{:?}", a.kind) };
+        let AstKind::Struct(Some(name), fields) = a.kind else {
+            panic!("{:?}", a.kind)
+        };
         assert_eq!(name.name, "S");
         assert_eq!(fields[0].0.name, "a");
         assert_eq!(fields[1].1.span, 25..36);

@@ -20,8 +20,14 @@ mod tests {
     #[test]
     fn suggests_close_names_only() {
         let names = ["Sequence", "Fallback", "ReactiveSequence"];
-        assert_eq!(did_you_mean("Sequnce", names.into_iter()).as_deref(), Some("did you mean `Sequence`?"));
-        assert_eq!(did_you_mean("fallback", names.into_iter()).as_deref(), Some("did you mean `Fallback`?"));
+        assert_eq!(
+            did_you_mean("Sequnce", names.into_iter()).as_deref(),
+            Some("did you mean `Sequence`?")
+        );
+        assert_eq!(
+            did_you_mean("fallback", names.into_iter()).as_deref(),
+            Some("did you mean `Fallback`?")
+        );
         assert_eq!(did_you_mean("Banana", names.into_iter()), None);
     }
 }

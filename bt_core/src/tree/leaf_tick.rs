@@ -9,24 +9,57 @@ use crate::status::{Failure, NodeStatus, Status};
 
 impl<W> Tree<W> {
     #[inline]
-    pub(super) fn tick_leaf(&mut self, id: usize, index: usize, kind: NodeKind, w: &mut W) -> Status {
+    pub(super) fn tick_leaf(
+        &mut self,
+        id: usize,
+        index: usize,
+        kind: NodeKind,
+        w: &mut W,
+    ) -> Status {
         let running = self.nodes[id].status == NodeStatus::Running;
         let is_async = self.nodes[id].is_async;
-        let Tree { leaves, info, bb, observers, now, .. } = self;
-        let mut cx = Ctx { world: w, bb, now: *now, node: NodeId(id as u32), path: &info[id].path, observers };
+        let Tree {
+            leaves,
+            info,
+            bb,
+            observers,
+            now,
+            ..
+        } = self;
+        let mut cx = Ctx {
+            world: w,
+            bb,
+            now: *now,
+            node: NodeId(id as u32),
+            path: &info[id].path,
+            observers,
+        };
         let leaf = &mut leaves[index];
-        let result = if running { leaf.on_running(&mut cx) } else { leaf.on_start(&mut cx) };
+        let result = if running {
+            leaf.on_running(&mut cx)
+        } else {
+            leaf.on_start(&mut cx)
+        };
         match result {
             Ok(Status::Running) if !is_async => self.fail_here(
                 id,
-                Failure::new("contract", "returned Running but its manifest does not declare it async"),
+                Failure::new(
+                    "contract",
+                    "returned Running but its manifest does not declare it async",
+                ),
             ),
             Ok(Status::Failure) => {
                 let message = match kind {
                     NodeKind::Condition => "condition not met",
                     _ => "returned Failure",
                 };
-                self.fail_here(id, Failure { code: Cow::Borrowed("failure"), message: Cow::Borrowed(message) })
+                self.fail_here(
+                    id,
+                    Failure {
+                        code: Cow::Borrowed("failure"),
+                        message: Cow::Borrowed(message),
+                    },
+                )
             }
             Ok(s) => s,
             Err(f) => self.fail_here(id, f),
@@ -34,8 +67,22 @@ impl<W> Tree<W> {
     }
 
     pub(super) fn halt_leaf(&mut self, id: usize, index: usize, w: &mut W) {
-        let Tree { leaves, info, bb, observers, now, .. } = self;
-        let mut cx = Ctx { world: w, bb, now: *now, node: NodeId(id as u32), path: &info[id].path, observers };
+        let Tree {
+            leaves,
+            info,
+            bb,
+            observers,
+            now,
+            ..
+        } = self;
+        let mut cx = Ctx {
+            world: w,
+            bb,
+            now: *now,
+            node: NodeId(id as u32),
+            path: &info[id].path,
+            observers,
+        };
         leaves[index].on_halted(&mut cx);
     }
 }

@@ -106,6 +106,16 @@ pub struct TreeFailure<'a> {
     pub reason: &'a Failure,
 }
 
+/// The pieces of a tree as the loader builds them.
+pub(crate) struct Parts<W> {
+    pub nodes: Vec<Node>,
+    pub children: Vec<u32>,
+    pub leaves: Vec<Box<dyn Leaf<W>>>,
+    pub switch_cases: Vec<Vec<Value>>,
+    pub info: Vec<NodeInfo>,
+    pub bb: Blackboard,
+}
+
 /// A loaded, validated tree ready to tick against a world `W`.
 pub struct Tree<W> {
     pub(crate) nodes: Vec<Node>,
@@ -123,16 +133,15 @@ pub struct Tree<W> {
 }
 
 impl<W> Tree<W> {
-    pub(crate) fn from_parts(
-        nodes: Vec<Node>,
-        children: Vec<u32>,
-        leaves: Vec<Box<dyn Leaf<W>>>,
-        switch_cases: Vec<Vec<Value>>,
-        info: Vec<NodeInfo>,
-        bb: Blackboard,
-        name: String,
-        doc: String,
-    ) -> Self {
+    pub(crate) fn from_parts(parts: Parts<W>, name: String, doc: String) -> Self {
+        let Parts {
+            nodes,
+            children,
+            leaves,
+            switch_cases,
+            info,
+            bb,
+        } = parts;
         Tree {
             nodes,
             children,

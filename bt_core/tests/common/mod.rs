@@ -19,13 +19,17 @@ pub struct World {
 
 impl World {
     pub fn script(&mut self, id: &str, results: &[Status]) {
-        self.scripts.insert(id.into(), results.iter().copied().collect());
+        self.scripts
+            .insert(id.into(), results.iter().copied().collect());
     }
     pub fn flag(&mut self, id: &str, v: bool) {
         self.flags.insert(id.into(), v);
     }
     fn next(&mut self, id: &str) -> Status {
-        self.scripts.get_mut(id).and_then(VecDeque::pop_front).unwrap_or(Status::Success)
+        self.scripts
+            .get_mut(id)
+            .and_then(VecDeque::pop_front)
+            .unwrap_or(Status::Success)
     }
     pub fn take_log(&mut self) -> Vec<String> {
         std::mem::take(&mut self.log)
@@ -64,7 +68,11 @@ impl Leaf<World> for Flag {
     fn on_start(&mut self, cx: &mut Ctx<'_, World>) -> NodeResult {
         let id = cx.get(&self.id)?;
         cx.world.log.push(format!("{id}:check"));
-        Ok(if cx.world.flags.get(&*id).copied().unwrap_or(false) { Status::Success } else { Status::Failure })
+        Ok(if cx.world.flags.get(&*id).copied().unwrap_or(false) {
+            Status::Success
+        } else {
+            Status::Failure
+        })
     }
 }
 
@@ -76,7 +84,11 @@ struct Above {
 
 impl Leaf<World> for Above {
     fn on_start(&mut self, cx: &mut Ctx<'_, World>) -> NodeResult {
-        Ok(if cx.get(&self.x)? > cx.get(&self.threshold)? { Status::Success } else { Status::Failure })
+        Ok(if cx.get(&self.x)? > cx.get(&self.threshold)? {
+            Status::Success
+        } else {
+            Status::Failure
+        })
     }
 }
 
@@ -97,23 +109,45 @@ impl Leaf<World> for WriteFloat {
 pub fn registry() -> Registry<World> {
     let mut r = Registry::with_builtins();
     let id = || PortSpec::input("id", PortType::Str, "Name used in the log and script.").required();
-    r.register(NodeManifest::action("Step", "Scripted async action.").asynchronous().port(id()), |p| Ok(Step { id: p.input("id")? }))
-        .unwrap();
-    r.register(NodeManifest::action("SyncStep", "Scripted sync action.").port(id()), |p| Ok(Step { id: p.input("id")? }))
-        .unwrap();
-    r.register(NodeManifest::condition("Flag", "World flag.").port(id()), |p| Ok(Flag { id: p.input("id")? })).unwrap();
+    r.register(
+        NodeManifest::action("Step", "Scripted async action.")
+            .asynchronous()
+            .port(id()),
+        |p| Ok(Step { id: p.input("id")? }),
+    )
+    .unwrap();
+    r.register(
+        NodeManifest::action("SyncStep", "Scripted sync action.").port(id()),
+        |p| Ok(Step { id: p.input("id")? }),
+    )
+    .unwrap();
+    r.register(
+        NodeManifest::condition("Flag", "World flag.").port(id()),
+        |p| Ok(Flag { id: p.input("id")? }),
+    )
+    .unwrap();
     r.register(
         NodeManifest::condition("Above", "x > threshold.")
             .port(PortSpec::input("x", PortType::Float, "Value.").required())
             .port(PortSpec::input("threshold", PortType::Float, "Bound.").default(0.0)),
-        |p| Ok(Above { x: p.input("x")?, threshold: p.input("threshold")? }),
+        |p| {
+            Ok(Above {
+                x: p.input("x")?,
+                threshold: p.input("threshold")?,
+            })
+        },
     )
     .unwrap();
     r.register(
         NodeManifest::action("WriteFloat", "Writes value to out.")
             .port(PortSpec::input("value", PortType::Float, "Value.").required())
             .port(PortSpec::output("out", PortType::Float, "Destination.").required()),
-        |p| Ok(WriteFloat { value: p.input("value")?, out: p.output("out")? }),
+        |p| {
+            Ok(WriteFloat {
+                value: p.input("value")?,
+                out: p.output("out")?,
+            })
+        },
     )
     .unwrap();
     r

@@ -7,7 +7,13 @@ impl<W> Tree<W> {
     /// Succeeds once `need_success` children succeeded, fails once `need_failure` failed or
     /// success became unreachable. Finished children keep their result until the node ends;
     /// still-running children are halted (depth-first) before the node returns.
-    pub(crate) fn tick_parallel(&mut self, id: usize, w: &mut W, need_success: u32, need_failure: u32) -> Status {
+    pub(crate) fn tick_parallel(
+        &mut self,
+        id: usize,
+        w: &mut W,
+        need_success: u32,
+        need_failure: u32,
+    ) -> Status {
         let n = self.nodes[id].len;
         let (mut ok, mut failed) = (0, 0);
         for i in 0..n {

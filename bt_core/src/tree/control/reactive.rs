@@ -17,7 +17,11 @@ impl<W> Tree<W> {
         for i in 0..n {
             let c = self.child(id, i);
             let running = self.nodes[id].idx;
-            if running != 0 && running - 1 != i && self.nodes[c].is_async && self.nodes[c].status != NodeStatus::Running {
+            if running != 0
+                && running - 1 != i
+                && self.nodes[c].is_async
+                && self.nodes[c].status != NodeStatus::Running
+            {
                 let r = self.child(id, running - 1);
                 self.halt_node(r, w);
                 self.nodes[id].idx = 0;

@@ -10,13 +10,22 @@ impl<W> Tree<W> {
     pub(crate) fn tick_switch(&mut self, id: usize, w: &mut W, key: SlotId, table: u32) -> Status {
         let cases = &self.switch_cases[table as usize];
         let pick = match self.bb.slot_value(key) {
-            None => Err(Failure::new("blackboard", format!("Switch key '{}' is empty", self.bb.slot_name(key)))),
+            None => Err(Failure::new(
+                "blackboard",
+                format!("Switch key '{}' is empty", self.bb.slot_name(key)),
+            )),
             Some(v) => cases
                 .iter()
                 .position(|c| c.loosely_equals(v))
                 .or((self.nodes[id].len as usize > cases.len()).then_some(cases.len()))
                 .ok_or_else(|| {
-                    Failure::new("no_case", format!("no case for {v} (key '{}') and no default", self.bb.slot_name(key)))
+                    Failure::new(
+                        "no_case",
+                        format!(
+                            "no case for {v} (key '{}') and no default",
+                            self.bb.slot_name(key)
+                        ),
+                    )
                 }),
         };
         let k = match pick {

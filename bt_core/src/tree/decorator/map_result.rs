@@ -13,7 +13,9 @@ impl<W> Tree<W> {
         }
         self.finish(id, w, s);
         match (op, s) {
-            (Op::Inverter, Status::Success) => self.fail_here(id, Failure::new("inverted", "child succeeded")),
+            (Op::Inverter, Status::Success) => {
+                self.fail_here(id, Failure::new("inverted", "child succeeded"))
+            }
             (Op::Inverter, _) | (Op::ForceSuccess, _) => Status::Success,
             _ => self.fail_here(id, Failure::new("forced", "ForceFailure")),
         }

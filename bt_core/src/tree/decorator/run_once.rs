@@ -12,7 +12,9 @@ impl<W> Tree<W> {
     pub(crate) fn tick_run_once(&mut self, id: usize, w: &mut W) -> Status {
         match self.nodes[id].count {
             SUCCEEDED => return Status::Success,
-            FAILED => return self.fail_here(id, Failure::new("run_once", "child failed on its only run")),
+            FAILED => {
+                return self.fail_here(id, Failure::new("run_once", "child failed on its only run"));
+            }
             _ => {}
         }
         let c = self.child(id, 0);

@@ -16,7 +16,13 @@ impl<W> Tree<W> {
             self.nodes[id].since = self.now;
         } else if self.now.saturating_sub(self.nodes[id].since) >= limit {
             self.finish(id, w, Status::Failure);
-            return self.fail_here(id, Failure::new("timeout", format!("child still running after {}", format_duration(limit))));
+            return self.fail_here(
+                id,
+                Failure::new(
+                    "timeout",
+                    format!("child still running after {}", format_duration(limit)),
+                ),
+            );
         }
         match self.tick_node(c, w) {
             Status::Running => Status::Running,
