@@ -1,1 +1,18 @@
+//! `redress`: behaviour-tree tasks for robotic wound redressing.
+//!
+//! The library behind the `redress` command. Trees are validated, drawn and run with the
+//! generic engine `bt_core`; this crate decides which leaves exist ([`registry`]), what they
+//! act on ([`World`]) and how results reach a person (miette reports, summaries).
 
+pub mod cli;
+pub mod clock;
+pub mod diagnostics;
+pub mod error;
+pub mod progress;
+mod registry;
+pub mod runner;
+mod world;
+
+pub use error::CliError;
+pub use registry::registry;
+pub use world::World;

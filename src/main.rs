@@ -1,1 +1,5 @@
-fn main() {}
+//! The `redress` command.
+
+fn main() -> std::process::ExitCode {
+    redress::cli::main()
+}

@@ -109,6 +109,10 @@ fn every_error_of_a_file_is_reported_with_its_position() {
     );
     assert_eq!(find(&r, "unwritten-key").severity, Severity::Warning);
     assert!(r.errors().count() >= 17, "{}", r.render());
+    assert!(
+        !got.contains(&("missing-port", 8, 24)),
+        "a misspelt port is reported once, not also as missing"
+    );
 }
 
 #[test]
@@ -138,6 +142,7 @@ fn messages_say_what_was_expected() {
         "`Wait` is missing required port `duration` (duration:",
         "port `duration` of `Wait`: expected a duration such as \"500ms\"",
         "Inverter takes exactly one child",
+        "Retry expects a number of attempts ≥ 1, found 0",
         "IfThenElse takes 2 or 3 children (condition, then, else), found 1",
         "subtree cycle: loop_a → loop_b → loop_a",
         "ReactiveSequence has 2 asynchronous children",

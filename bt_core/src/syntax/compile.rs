@@ -10,7 +10,7 @@ use super::diagnostic::Diagnostic;
 use super::model::{ControlKind, DecoratorKind, NodeSpec, SpecKind, TreeDecl};
 use super::palette::BUILTIN_SYNTAX;
 use super::source::{FileId, Sources};
-use super::suggest::did_you_mean;
+use super::suggest::{closest, did_you_mean};
 use crate::blackboard::{Blackboard, SlotId};
 use crate::duration::{format_duration, parse_duration};
 use crate::leaf::Leaf;
@@ -704,10 +704,13 @@ impl<'a, W> Compiler<'a, W> {
         }
         let mut bindings: Vec<(&'static str, Binding)> = Vec::with_capacity(m.ports.len());
         let mut params = Vec::new();
+        let mut misspelt: Vec<&str> = Vec::new();
         for (pname, ast) in ports {
             let Some(ps) = m.find_port(&pname.name) else {
                 let known: Vec<&str> = m.ports.iter().map(|p| p.name).collect();
-                let help = did_you_mean(&pname.name, known.iter().copied()).or_else(|| {
+                let close = closest(&pname.name, known.iter().copied());
+                misspelt.extend(close);
+                let help = close.map(|c| format!("did you mean `{c}`?")).or_else(|| {
                     Some(if known.is_empty() {
                         format!("`{}` has no ports", m.name)
                     } else {
@@ -749,7 +752,8 @@ impl<'a, W> Compiler<'a, W> {
             }
             match &ps.default {
                 Some(d) => bindings.push((ps.name, Binding::Literal(d.clone()))),
-                None if ps.required => self.error(
+                // A misspelt port already has its error, with the right name as help.
+                None if ps.required && !misspelt.contains(&ps.name) => self.error(
                     "missing-port",
                     file,
                     type_name.span.clone(),

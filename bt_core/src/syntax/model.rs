@@ -555,7 +555,10 @@ impl ModelReader<'_> {
         let child = self.node(child);
         let Some(kind) = make(arg) else {
             let arg = arg
-                .map(|a| (a.span.clone(), a.kind.describe()))
+                .map(|a| match a.kind {
+                    AstKind::Int(n) => (a.span.clone(), n.to_string()),
+                    _ => (a.span.clone(), a.kind.describe()),
+                })
                 .unwrap_or((tag.span.clone(), "nothing".into()));
             let detail = match (tag.name.as_str(), arg.1.as_str()) {
                 ("Timeout" | "Delay", "a string") => " (units: ns, us, ms, s, min, h)".to_string(),

@@ -102,7 +102,9 @@ impl Parser<'_> {
                     while level > 0 {
                         match (self.peek(), self.s.get(self.pos + 1)) {
                             (None, _) => {
-                                return Err(self.err(start..start + 2, "unterminated block comment"));
+                                return Err(
+                                    self.err(start..start + 2, "unterminated block comment")
+                                );
                             }
                             (Some(b'*'), Some(b'/')) => {
                                 level -= 1;

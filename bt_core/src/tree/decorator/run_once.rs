@@ -13,7 +13,8 @@ impl<W> Tree<W> {
         match self.nodes[id].count {
             SUCCEEDED => return Status::Success,
             FAILED => {
-                return self.fail_here(id, Failure::new("run_once", "child failed on its only run"));
+                return self
+                    .fail_here(id, Failure::new("run_once", "child failed on its only run"));
             }
             _ => {}
         }

@@ -1,0 +1,110 @@
+//! `redress nodes`: the palette of node types a tree file can use.
+
+use std::io::Write;
+
+use bt_core::{NodeKind, NodeManifest, PortDirection, PortSpec};
+
+use super::{Exit, Io};
+use crate::{CliError, registry};
+
+/// Arguments of `redress nodes`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// `text` for people, `json` (the manifests) for tools.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    Text,
+    Json,
+}
+
+/// Group headings, in the order the palette lists its kinds.
+const GROUPS: [(NodeKind, &str); 5] = [
+    (NodeKind::Control, "Controls"),
+    (NodeKind::Decorator, "Decorators"),
+    (NodeKind::SubTree, "Subtrees"),
+    (NodeKind::Action, "Actions"),
+    (NodeKind::Condition, "Conditions"),
+];
+
+pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
+    let palette = registry().palette();
+    match args.format {
+        Format::Json => {
+            serde_json::to_writer_pretty(&mut *io.out, &palette)?;
+            writeln!(io.out)?;
+        }
+        Format::Text => write_text(&palette, io.out)?,
+    }
+    Ok(Exit::Success)
+}
+
+fn write_text(palette: &[NodeManifest], out: &mut dyn Write) -> std::io::Result<()> {
+    let mut first = true;
+    for (kind, heading) in GROUPS {
+        let group: Vec<&NodeManifest> = palette.iter().filter(|m| m.kind == kind).collect();
+        if group.is_empty() {
+            continue;
+        }
+        if !first {
+            writeln!(out)?;
+        }
+        first = false;
+        writeln!(out, "{heading}")?;
+        for m in group {
+            writeln!(out)?;
+            let tag = if m.is_async { "  (async)" } else { "" };
+            writeln!(out, "  {}{tag}", m.name)?;
+            if let Some(syntax) = m.syntax {
+                writeln!(out, "    syntax: {syntax}")?;
+            }
+            writeln!(out, "    {}", m.doc)?;
+            write_ports(&m.ports, out)?;
+        }
+    }
+    Ok(())
+}
+
+fn write_ports(ports: &[PortSpec], out: &mut dyn Write) -> std::io::Result<()> {
+    if ports.is_empty() {
+        return Ok(());
+    }
+    let rows: Vec<[String; 5]> = ports
+        .iter()
+        .map(|p| {
+            let need = match (&p.default, p.required) {
+                (Some(d), _) => format!("default {d}"),
+                (None, true) => "required".into(),
+                (None, false) => "optional".into(),
+            };
+            [
+                p.name.to_string(),
+                direction(p.direction).into(),
+                p.ty.to_string(),
+                need,
+                p.doc.to_string(),
+            ]
+        })
+        .collect();
+    let width = |i: usize| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0);
+    let (w0, w1, w2, w3) = (width(0), width(1), width(2), width(3));
+    writeln!(out, "    ports:")?;
+    for [name, dir, ty, need, doc] in &rows {
+        writeln!(
+            out,
+            "      {name:<w0$}  {dir:<w1$}  {ty:<w2$}  {need:<w3$}  {doc}"
+        )?;
+    }
+    Ok(())
+}
+
+fn direction(d: PortDirection) -> &'static str {
+    match d {
+        PortDirection::In => "in",
+        PortDirection::Out => "out",
+        PortDirection::InOut => "in/out",
+    }
+}

@@ -1,0 +1,388 @@
+//! The `redress` binary end to end: exit codes and what it prints.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use tempfile::TempDir;
+
+fn redress(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_redress"))
+        .args(args)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("the redress binary runs")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited normally")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Both streams, for assertion messages.
+fn all(o: &Output) -> String {
+    format!("--- stdout\n{}--- stderr\n{}", stdout(o), stderr(o))
+}
+
+/// A temporary directory holding one tree file.
+fn tree_file(name: &str, text: &str) -> (TempDir, PathBuf) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).expect("write tree file");
+    (dir, path)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 temp path")
+}
+
+fn example(name: &str) -> String {
+    format!("{}/trees/examples/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+const GOOD: &str = r#"TreeFile(
+    main: "m",
+    trees: {
+        "m": Tree(doc: "Waits a second.", root: Sequence([Action("Wait", { "duration": "1s" })])),
+    },
+)
+"#;
+
+const BAD: &str = r#"TreeFile(
+    main: "m",
+    trees: {
+        "m": Tree(
+            doc: "Misspelt.",
+            root: Sequence([Action("Wiat", { "duration": "1s" })]),
+        ),
+    },
+)
+"#;
+
+const FAILS: &str = r#"TreeFile(
+    main: "m",
+    trees: {
+        "m": Tree(doc: "Fails on its second step.", root: Sequence([
+            Action("AlwaysSuccess"),
+            Named("give_up", Action("AlwaysFailure")),
+        ])),
+    },
+)
+"#;
+
+#[test]
+fn validate_accepts_a_good_file() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let o = redress(&["validate", s(&p)]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(
+        stdout(&o).contains("ok: ") && stdout(&o).contains("(1 tree, main: m)"),
+        "{}",
+        all(&o)
+    );
+    assert!(stderr(&o).is_empty(), "{}", all(&o));
+}
+
+#[test]
+fn validate_reports_a_bad_file_with_its_location() {
+    let (_d, p) = tree_file("bad.ron", BAD);
+    let o = redress(&["validate", s(&p)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("{}:6:36", p.display())),
+        "{}",
+        all(&o)
+    );
+    assert!(
+        err.contains("unknown-node") && err.contains("Wiat"),
+        "{}",
+        all(&o)
+    );
+    assert!(err.contains("did you mean `Wait`?"), "{}", all(&o));
+    assert!(
+        err.contains(r#"root: Sequence([Action("Wiat""#),
+        "the snippet is shown: {}",
+        all(&o)
+    );
+    assert!(stdout(&o).contains("bad.ron: 1 error"), "{}", all(&o));
+}
+
+#[test]
+fn validate_checks_every_file_and_fails_if_any_has_errors() {
+    let (_d, good) = tree_file("good.ron", GOOD);
+    let (_e, bad) = tree_file("bad.ron", BAD);
+    let o = redress(&["validate", s(&good), s(&bad)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("ok: ") && out.contains("bad.ron: 1 error"),
+        "{}",
+        all(&o)
+    );
+}
+
+#[test]
+fn validate_allows_warnings() {
+    let text = r#"TreeFile(main: "m", trees: { "m": Tree(doc: "Reads an unset key.",
+        root: Condition("CheckBlackboard", { "key": "{unset}", "expected": 1 })) })"#;
+    let (_d, p) = tree_file("warn.ron", text);
+    let o = redress(&["validate", s(&p)]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(stderr(&o).contains("unwritten-key"), "{}", all(&o));
+    assert!(stdout(&o).contains(", 1 warning"), "{}", all(&o));
+}
+
+#[test]
+fn validate_json_lists_findings_for_editors() {
+    let (_d, p) = tree_file("bad.ron", BAD);
+    let o = redress(&["validate", "--format", "json", s(&p)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    let first = &v.as_array().expect("an array")[0];
+    assert_eq!(first["file"], s(&p));
+    assert_eq!(
+        (first["line"].as_u64(), first["column"].as_u64()),
+        (Some(6), Some(36))
+    );
+    assert_eq!(first["severity"], "error");
+    assert_eq!(first["code"], "unknown-node");
+    assert!(
+        first["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("Wiat"))
+    );
+    assert_eq!(first["help"], "did you mean `Wait`?");
+}
+
+#[test]
+fn validate_reports_a_missing_file() {
+    let o = redress(&["validate", "/nonexistent/tree.ron"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(
+        stderr(&o).contains("cannot read /nonexistent/tree.ron"),
+        "{}",
+        all(&o)
+    );
+}
+
+#[test]
+fn nodes_lists_the_palette() {
+    let o = redress(&["nodes"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let out = stdout(&o);
+    for expected in [
+        "Controls",
+        "Decorators",
+        "Actions",
+        "Conditions",
+        "Sequence",
+        "Wait  (async)",
+    ] {
+        assert!(out.contains(expected), "{expected} missing:\n{out}");
+    }
+    assert!(out.contains("syntax: Sequence([a, b, ..])"), "{out}");
+    assert!(
+        out.contains("duration  in  duration  required  How long to wait"),
+        "{out}"
+    );
+    assert!(out.find("Controls") < out.find("Actions"), "{out}");
+}
+
+#[test]
+fn nodes_json_parses() {
+    let o = redress(&["nodes", "--format", "json"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    let nodes = v.as_array().expect("an array");
+    let wait = nodes
+        .iter()
+        .find(|n| n["name"] == "Wait")
+        .expect("Wait listed");
+    assert_eq!(wait["async"], true);
+    assert_eq!(wait["ports"][0]["name"], "duration");
+    assert!(
+        nodes
+            .iter()
+            .any(|n| n["name"] == "Sequence" && n["kind"] == "Control")
+    );
+}
+
+#[test]
+fn graph_draws_dot_and_mermaid() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let dot = redress(&["graph", s(&p), "--format", "dot"]);
+    assert_eq!(code(&dot), 0, "{}", all(&dot));
+    assert!(stdout(&dot).starts_with("digraph"), "{}", all(&dot));
+    let mermaid = redress(&["graph", s(&p), "--format", "mermaid"]);
+    assert_eq!(code(&mermaid), 0, "{}", all(&mermaid));
+    assert!(
+        stdout(&mermaid).starts_with("flowchart"),
+        "{}",
+        all(&mermaid)
+    );
+}
+
+#[test]
+fn graph_of_another_tree_and_of_a_bad_file() {
+    let text = r#"TreeFile(main: "m", trees: {
+        "m": Tree(doc: "Calls s.", root: SubTree("s")),
+        "s": Tree(doc: "Succeeds.", root: Action("AlwaysSuccess")),
+    })"#;
+    let (_d, p) = tree_file("two.ron", text);
+    let o = redress(&["graph", s(&p), "--format", "mermaid", "--tree", "s"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(
+        stdout(&o).contains("AlwaysSuccess") && !stdout(&o).contains("SubTree"),
+        "{}",
+        all(&o)
+    );
+    let (_e, bad) = tree_file("bad.ron", BAD);
+    let o = redress(&["graph", s(&bad), "--format", "dot"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(stdout(&o).is_empty(), "{}", all(&o));
+    assert!(
+        stderr(&o).contains(&format!("{}:6:36", bad.display())),
+        "{}",
+        all(&o)
+    );
+}
+
+/// The number after `simulated time:` in a run summary, in seconds.
+fn simulated_seconds(out: &str) -> f64 {
+    out.lines()
+        .find_map(|l| l.strip_prefix("simulated time: "))
+        .and_then(|t| t.trim_end_matches('s').parse().ok())
+        .unwrap_or_else(|| panic!("no simulated time in:\n{out}"))
+}
+
+#[test]
+fn run_of_a_wait_succeeds_after_a_second_of_simulated_time() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let o = redress(&["run", s(&p)]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let out = stdout(&o);
+    assert!(out.contains("result: Success"), "{}", all(&o));
+    assert!(simulated_seconds(&out) >= 1.0, "{}", all(&o));
+    assert!(
+        stderr(&o).contains("Idle -> Running") && stderr(&o).contains("m/Sequence/Wait"),
+        "{}",
+        all(&o)
+    );
+}
+
+#[test]
+fn run_quiet_prints_only_the_summary() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let o = redress(&["run", s(&p), "--quiet", "--tick", "250ms"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(stderr(&o).is_empty(), "{}", all(&o));
+    assert!(stdout(&o).contains("ticks: 5"), "{}", all(&o));
+}
+
+#[test]
+fn run_of_a_failing_tree_names_the_failing_node() {
+    let (_d, p) = tree_file("fails.ron", FAILS);
+    let o = redress(&["run", s(&p), "-q"]);
+    assert_eq!(code(&o), 1, "{}", all(&o));
+    let out = stdout(&o);
+    assert!(out.contains("result: Failure"), "{}", all(&o));
+    assert!(
+        out.contains("failed node: m/Sequence/give_up"),
+        "{}",
+        all(&o)
+    );
+    assert!(
+        out.contains("reason: [failure] returned Failure"),
+        "{}",
+        all(&o)
+    );
+    assert!(
+        out.contains(&format!("{}:6:13", p.display())),
+        "{}",
+        all(&o)
+    );
+}
+
+#[test]
+fn run_still_running_at_the_time_limit_fails() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let o = redress(&["run", s(&p), "-q", "--max-time", "500ms"]);
+    assert_eq!(code(&o), 1, "{}", all(&o));
+    assert!(
+        stdout(&o).contains("still running after 500ms"),
+        "{}",
+        all(&o)
+    );
+}
+
+#[test]
+fn run_in_real_time_sleeps_the_tick_period() {
+    let text = r#"TreeFile(main: "m", trees: { "m": Tree(doc: "Short wait.",
+        root: Action("Wait", { "duration": "50ms" })) })"#;
+    let (_d, p) = tree_file("short.ron", text);
+    let started = std::time::Instant::now();
+    let o = redress(&["run", s(&p), "-q", "--realtime", "--tick", "10ms"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(started.elapsed() >= std::time::Duration::from_millis(50));
+    assert!(stdout(&o).contains("elapsed time: "), "{}", all(&o));
+}
+
+#[test]
+fn run_rejects_bad_input_with_exit_2() {
+    let o = redress(&["run", "/nonexistent/tree.ron"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(stderr(&o).contains("cannot read"), "{}", all(&o));
+    let (_d, p) = tree_file("good.ron", GOOD);
+    for args in [
+        &["run", s(&p), "--tick", "5 parsecs"][..],
+        &["run", s(&p), "--tick", "0ms"],
+        &["run", s(&p), "--max-time", "soon"],
+        &["run", s(&p), "--tree", "nope"],
+        &["run"],
+    ] {
+        let o = redress(args);
+        assert_eq!(code(&o), 2, "{args:?}\n{}", all(&o));
+    }
+    let (_e, bad) = tree_file("bad.ron", BAD);
+    assert_eq!(code(&redress(&["run", s(&bad)])), 2);
+}
+
+#[test]
+fn unknown_subcommands_are_usage_errors() {
+    let o = redress(&["frobnicate"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert_eq!(code(&redress(&[])), 2);
+    assert_eq!(code(&redress(&["--help"])), 0);
+}
+
+#[test]
+fn the_hello_example_validates_cleanly_and_runs_to_success() {
+    let hello = example("hello.ron");
+    let o = redress(&["validate", &hello]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(
+        stderr(&o).is_empty(),
+        "hello.ron must have no findings: {}",
+        all(&o)
+    );
+    let json = redress(&["validate", "--format", "json", &hello]);
+    assert_eq!(stdout(&json).trim(), "[]", "{}", all(&json));
+    let o = redress(&["run", &hello]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(stdout(&o).contains("result: Success"), "{}", all(&o));
+    assert!(
+        stderr(&o).contains("log: procedure complete"),
+        "{}",
+        all(&o)
+    );
+    for format in ["dot", "mermaid"] {
+        assert_eq!(code(&redress(&["graph", &hello, "--format", format])), 0);
+    }
+}
