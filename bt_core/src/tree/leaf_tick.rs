@@ -3,7 +3,7 @@
 use std::borrow::Cow;
 
 use super::{NodeId, Tree};
-use crate::leaf::Ctx;
+use crate::leaf::{Ctx, Leaf};
 use crate::manifest::NodeKind;
 use crate::status::{Failure, NodeStatus, Status};
 
@@ -18,28 +18,13 @@ impl<W> Tree<W> {
     ) -> Status {
         let running = self.nodes[id].status == NodeStatus::Running;
         let is_async = self.nodes[id].is_async;
-        let Tree {
-            leaves,
-            info,
-            bb,
-            observers,
-            now,
-            ..
-        } = self;
-        let mut cx = Ctx {
-            world: w,
-            bb,
-            now: *now,
-            node: NodeId(id as u32),
-            path: &info[id].path,
-            observers,
-        };
-        let leaf = &mut leaves[index];
-        let result = if running {
-            leaf.on_running(&mut cx)
-        } else {
-            leaf.on_start(&mut cx)
-        };
+        let result = self.with_leaf(id, index, w, |leaf, cx| {
+            if running {
+                leaf.on_running(cx)
+            } else {
+                leaf.on_start(cx)
+            }
+        });
         match result {
             Ok(Status::Running) if !is_async => self.fail_here(
                 id,
@@ -67,6 +52,18 @@ impl<W> Tree<W> {
     }
 
     pub(super) fn halt_leaf(&mut self, id: usize, index: usize, w: &mut W) {
+        self.with_leaf(id, index, w, |leaf, cx| leaf.on_halted(cx));
+    }
+
+    /// Call leaf `index` (node `id`) with a context borrowing the rest of the tree.
+    #[inline]
+    fn with_leaf<R>(
+        &mut self,
+        id: usize,
+        index: usize,
+        w: &mut W,
+        f: impl FnOnce(&mut dyn Leaf<W>, &mut Ctx<'_, W>) -> R,
+    ) -> R {
         let Tree {
             leaves,
             info,
@@ -83,6 +80,6 @@ impl<W> Tree<W> {
             path: &info[id].path,
             observers,
         };
-        leaves[index].on_halted(&mut cx);
+        f(leaves[index].as_mut(), &mut cx)
     }
 }
