@@ -1,0 +1,57 @@
+//! The HAL bundle: the named devices of one robot, and its control loop.
+
+use std::time::Duration;
+
+use crate::device::{Arm, Camera, Clock, ForceTorque, Hand, SurfaceScanner};
+use crate::error::HalError;
+
+/// Which arm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ArmId {
+    /// The arm carrying the dexterous hand and the F/T sensor.
+    Hand,
+    /// The arm carrying the second gripper (used for bimanual placement).
+    Gripper,
+}
+
+/// Which camera.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CameraId {
+    /// Under the wrist of the hand arm, looking at the fingertip.
+    Wrist,
+    /// Fixed, looking at the patient.
+    Scene,
+}
+
+/// A robot: two arms, a hand, an F/T sensor, two cameras, a scanner and a clock.
+///
+/// The backend runs the control loop: [`Hal::control_step`] advances it by one
+/// [`Hal::control_period`] (1 ms). A missing device is an error, never a panic.
+pub trait Hal: Send {
+    /// An arm.
+    fn arm(&mut self, id: ArmId) -> Result<&mut dyn Arm, HalError>;
+    /// The dexterous hand.
+    fn hand(&mut self) -> Result<&mut dyn Hand, HalError>;
+    /// The force/torque sensor.
+    fn force_torque(&mut self) -> Result<&mut dyn ForceTorque, HalError>;
+    /// A camera.
+    fn camera(&mut self, id: CameraId) -> Result<&mut dyn Camera, HalError>;
+    /// The surface scanner.
+    fn scanner(&mut self) -> Result<&mut dyn SurfaceScanner, HalError>;
+    /// The clock.
+    fn clock(&self) -> &dyn Clock;
+    /// Length of one control step.
+    fn control_period(&self) -> Duration;
+    /// Advance the control loop by one period (simulators step physics; real backends
+    /// wait for their drivers' next cycle).
+    fn control_step(&mut self) -> Result<(), HalError>;
+    /// Set the active contact force limit, N; returns the limit in force after capping.
+    /// Backends without a safety envelope refuse.
+    fn set_force_limit(&mut self, _newtons: f64) -> Result<f64, HalError> {
+        Err(HalError::MissingDevice("safety envelope"))
+    }
+    /// The active safety fault, if any.
+    fn safety_fault(&self) -> Option<String> {
+        None
+    }
+}

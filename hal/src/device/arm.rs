@@ -1,0 +1,120 @@
+//! A robot arm: state, and non-blocking motion commands.
+
+use std::fmt;
+
+use crate::device::Health;
+use crate::error::HalError;
+use crate::types::{CartesianTrajectory, JointState, Pose, Vec3};
+
+/// How the arm tracks its target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControlMode {
+    /// Stiff tracking of the target pose.
+    Position,
+    /// Compliant Cartesian impedance: wrench = K·(target − pose) − D·velocity, plus an
+    /// optional constant offset of the target along a world direction (a residual that
+    /// keeps a light press on the skin).
+    Impedance {
+        /// Translational stiffness, N/m, and rotational, N·m/rad (x, y, z, rx, ry, rz).
+        stiffness: [f64; 6],
+        /// Damping, N·s/m and N·m·s/rad.
+        damping: [f64; 6],
+        /// Offset added to the target position, m (world frame).
+        residual: Option<Vec3>,
+    },
+}
+
+/// A motion command. All return at once; progress is read from [`ArmState::motion`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum ArmCommand {
+    /// Follow a tool-pose trajectory from now.
+    Follow {
+        /// The trajectory (world frame, tool pose).
+        trajectory: CartesianTrajectory,
+        /// Position or impedance control.
+        mode: ControlMode,
+    },
+    /// Move the tool along `direction` at `speed` until the measured force along the
+    /// opposite direction exceeds `force_threshold`, or `max_distance` is covered.
+    GuardedMove {
+        /// Unit direction, world frame.
+        direction: Vec3,
+        /// Speed, m/s.
+        speed: f64,
+        /// Contact force that ends the move, N.
+        force_threshold: f64,
+        /// Longest distance to travel, m.
+        max_distance: f64,
+    },
+    /// Hold the current pose.
+    Hold,
+    /// Stop now (decelerate to rest and hold).
+    Stop,
+    /// Stop now and yield: no target, so whatever pushes on the tool (skin) pushes it
+    /// away. Issued by the safety envelope, with the reason the motion ends with.
+    SafetyStop(String),
+}
+
+/// Why a motion ended early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StopReason {
+    /// A Stop command.
+    Commanded,
+    /// The safety envelope stopped all motion; the text says what was breached.
+    Safety(String),
+    /// A target could not be reached (joint limits, singularity).
+    Unreachable(String),
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StopReason::Commanded => f.write_str("stop commanded"),
+            StopReason::Safety(why) => write!(f, "safety stop: {why}"),
+            StopReason::Unreachable(why) => write!(f, "unreachable: {why}"),
+        }
+    }
+}
+
+/// Progress of the last command.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Motion {
+    /// Holding still, no command running.
+    Idle,
+    /// Executing; `progress` in 0..=1 of the trajectory's time or the guarded move's distance.
+    Moving {
+        /// Fraction done.
+        progress: f64,
+    },
+    /// The command finished normally (trajectory ended, guarded move made contact).
+    Done,
+    /// A guarded move covered its distance without contact.
+    NoContact,
+    /// The command ended early.
+    Stopped(StopReason),
+}
+
+/// What an arm reports each control step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmState {
+    /// Joint positions and velocities.
+    pub joints: JointState,
+    /// Tool (TCP) pose, world frame.
+    pub tool: Pose,
+    /// Tool linear velocity, m/s, world frame.
+    pub tool_velocity: Vec3,
+    /// Progress of the last command.
+    pub motion: Motion,
+}
+
+/// A robot arm (a Franka Panda in this project).
+pub trait Arm: Send {
+    /// Current state.
+    fn state(&self) -> ArmState;
+    /// Start a command (replacing the running one); refused while a safety fault is active.
+    fn command(&mut self, cmd: ArmCommand) -> Result<(), HalError>;
+    /// Pose of the arm's base, world frame.
+    fn base(&self) -> Pose;
+    /// Device health.
+    fn health(&self) -> Health;
+}

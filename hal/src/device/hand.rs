@@ -1,0 +1,46 @@
+//! A dexterous hand with six RH56-style degrees of freedom and a nail on one finger.
+
+use crate::device::Health;
+use crate::error::HalError;
+use crate::types::Pose;
+
+/// Degrees of freedom of an Inspire RH56 hand.
+pub const HAND_DOFS: usize = 6;
+
+/// Angle or force targets in the hand's units, 0–1000 per DOF (RH56 convention: angle
+/// 1000 = open, 0 = closed; force 0–1000 ≈ 0–10 N at the fingertip).
+pub type HandUnits = [u16; HAND_DOFS];
+
+/// The fingers, in RH56 DOF order (little, ring, middle, index, thumb bend; DOF 6 is the
+/// thumb's rotation and has no tip of its own).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Finger {
+    /// DOF 1.
+    Little,
+    /// DOF 2.
+    Ring,
+    /// DOF 3.
+    Middle,
+    /// DOF 4.
+    Index,
+    /// DOFs 5 and 6.
+    Thumb,
+}
+
+/// A dexterous hand.
+pub trait Hand: Send {
+    /// Command joint angles (0–1000 each; values above 1000 are refused).
+    fn set_angles(&mut self, angles: HandUnits) -> Result<(), HalError>;
+    /// Command force limits (0–1000 each): a finger stops closing at its limit.
+    fn set_force_limits(&mut self, forces: HandUnits) -> Result<(), HalError>;
+    /// Measured angles.
+    fn angles(&self) -> HandUnits;
+    /// Measured forces.
+    fn forces(&self) -> HandUnits;
+    /// Fingertip pose, world frame (z out of the pad).
+    fn fingertip(&self, finger: Finger) -> Pose;
+    /// The finger that carries the nail cap.
+    fn nail_finger(&self) -> Finger;
+    /// Device health.
+    fn health(&self) -> Health;
+}

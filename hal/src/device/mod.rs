@@ -1,0 +1,17 @@
+//! One trait per device. Backends implement them; skills use them through [`crate::Hal`].
+
+mod arm;
+mod camera;
+mod clock;
+mod force_torque;
+mod hand;
+mod health;
+mod scanner;
+
+pub use arm::{Arm, ArmCommand, ArmState, ControlMode, Motion, StopReason};
+pub use camera::Camera;
+pub use clock::Clock;
+pub use force_torque::ForceTorque;
+pub use hand::{Finger, HAND_DOFS, Hand, HandUnits};
+pub use health::Health;
+pub use scanner::SurfaceScanner;

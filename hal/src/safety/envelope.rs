@@ -1,0 +1,235 @@
+//! `Safe<H>`: a HAL wrapper that checks contact force and sensor freshness every control
+//! step and stops all arms in the step where a limit is breached.
+
+use std::time::Duration;
+
+use super::limits::BodyRegion;
+use crate::bundle::{ArmId, CameraId, Hal};
+use crate::device::{
+    Arm, ArmCommand, Camera, Clock, ForceTorque, Hand, Motion, StopReason, SurfaceScanner,
+};
+use crate::error::HalError;
+
+/// Envelope settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SafetyConfig {
+    /// Body region in contact; caps every limit.
+    pub region: BodyRegion,
+    /// Active contact force limit, N (capped by the region).
+    pub force_limit: f64,
+    /// F/T data older than this stops motion.
+    pub staleness: Duration,
+}
+
+impl SafetyConfig {
+    /// Defaults for a region: the region's maximum as limit, and a 5 ms deadline
+    /// (five periods of the 1 kHz loop; the Axia80 streams at ≥ 7 kHz).
+    pub fn for_region(region: BodyRegion) -> Self {
+        SafetyConfig {
+            region,
+            force_limit: region.max_force(),
+            staleness: Duration::from_millis(5),
+        }
+    }
+}
+
+/// What the envelope did.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SafetyEventKind {
+    /// Contact force above the limit.
+    ForceLimit {
+        /// Measured force magnitude, N.
+        force: f64,
+        /// Limit in force, N.
+        limit: f64,
+    },
+    /// F/T data too old.
+    StaleForceData {
+        /// Age of the newest sample.
+        age: Duration,
+        /// Deadline.
+        deadline: Duration,
+    },
+    /// The F/T sensor reports a fault.
+    SensorFault(String),
+    /// A new limit was set (value after capping).
+    LimitSet(f64),
+    /// The fault was cleared.
+    Cleared,
+}
+
+/// One envelope event, with its time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SafetyEvent {
+    /// Backend time.
+    pub time: Duration,
+    /// What happened.
+    pub kind: SafetyEventKind,
+}
+
+/// A HAL whose motion is stopped whenever contact force or F/T freshness leave bounds.
+pub struct Safe<H> {
+    inner: H,
+    config: SafetyConfig,
+    fault: Option<String>,
+    events: Vec<SafetyEvent>,
+}
+
+const ARMS: [ArmId; 2] = [ArmId::Hand, ArmId::Gripper];
+
+impl<H: Hal> Safe<H> {
+    /// Wrap a backend.
+    pub fn new(inner: H, mut config: SafetyConfig) -> Self {
+        config.force_limit = config.force_limit.min(config.region.max_force());
+        Safe {
+            inner,
+            config,
+            fault: None,
+            events: Vec::new(),
+        }
+    }
+
+    /// The wrapped backend.
+    pub fn inner(&self) -> &H {
+        &self.inner
+    }
+
+    /// The wrapped backend, mutable (for simulators: scenario control, fault injection).
+    pub fn inner_mut(&mut self) -> &mut H {
+        &mut self.inner
+    }
+
+    /// Settings in force.
+    pub fn config(&self) -> SafetyConfig {
+        self.config
+    }
+
+    /// Everything the envelope did, in order.
+    pub fn events(&self) -> &[SafetyEvent] {
+        &self.events
+    }
+
+    /// Clear an active fault (after a person checked the patient); motion is allowed again.
+    pub fn clear_fault(&mut self) {
+        if self.fault.take().is_some() {
+            self.log(SafetyEventKind::Cleared);
+        }
+    }
+
+    fn log(&mut self, kind: SafetyEventKind) {
+        let time = self.inner.clock().now();
+        self.events.push(SafetyEvent { time, kind });
+    }
+
+    /// The first breached bound, if any.
+    fn check(&mut self) -> Option<(SafetyEventKind, String)> {
+        let now = self.inner.clock().now();
+        let limit = self.config.force_limit;
+        let deadline = self.config.staleness;
+        let ft = match self.inner.force_torque() {
+            Ok(ft) => ft,
+            Err(e) => {
+                return Some((
+                    SafetyEventKind::SensorFault(e.to_string()),
+                    format!("no force sensor: {e}"),
+                ));
+            }
+        };
+        if let crate::Health::Fault(why) = ft.health() {
+            return Some((
+                SafetyEventKind::SensorFault(why.clone()),
+                format!("force sensor fault: {why}"),
+            ));
+        }
+        let w = ft.wrench();
+        let age = now.saturating_sub(w.stamp);
+        if age > deadline {
+            let msg = format!(
+                "force data {:.1} ms old (deadline {:.1} ms)",
+                ms(age),
+                ms(deadline)
+            );
+            return Some((SafetyEventKind::StaleForceData { age, deadline }, msg));
+        }
+        let force = w.value.force.norm();
+        if !force.is_finite() || force > limit {
+            let msg = format!("contact force {force:.1} N above the {limit:.1} N limit");
+            return Some((SafetyEventKind::ForceLimit { force, limit }, msg));
+        }
+        None
+    }
+
+    /// Stop every arm that is not already safety-stopped.
+    fn stop_all(&mut self, reason: &str) -> Result<(), HalError> {
+        for id in ARMS {
+            let Ok(arm) = self.inner.arm(id) else {
+                continue;
+            };
+            if !matches!(arm.state().motion, Motion::Stopped(StopReason::Safety(_))) {
+                arm.command(ArmCommand::SafetyStop(reason.to_string()))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+impl<H: Hal> Hal for Safe<H> {
+    fn arm(&mut self, id: ArmId) -> Result<&mut dyn Arm, HalError> {
+        self.inner.arm(id)
+    }
+    fn hand(&mut self) -> Result<&mut dyn Hand, HalError> {
+        self.inner.hand()
+    }
+    fn force_torque(&mut self) -> Result<&mut dyn ForceTorque, HalError> {
+        self.inner.force_torque()
+    }
+    fn camera(&mut self, id: CameraId) -> Result<&mut dyn Camera, HalError> {
+        self.inner.camera(id)
+    }
+    fn scanner(&mut self) -> Result<&mut dyn SurfaceScanner, HalError> {
+        self.inner.scanner()
+    }
+    fn clock(&self) -> &dyn Clock {
+        self.inner.clock()
+    }
+    fn control_period(&self) -> Duration {
+        self.inner.control_period()
+    }
+
+    /// While a fault is active, any motion a skill commanded is stopped before the step
+    /// runs; after the step, a breach stops all arms before the step returns.
+    fn control_step(&mut self) -> Result<(), HalError> {
+        if let Some(reason) = self.fault.clone() {
+            self.stop_all(&reason)?;
+        }
+        self.inner.control_step()?;
+        if self.fault.is_none()
+            && let Some((kind, reason)) = self.check()
+        {
+            self.log(kind);
+            self.stop_all(&reason)?;
+            self.fault = Some(reason);
+        }
+        Ok(())
+    }
+
+    fn set_force_limit(&mut self, newtons: f64) -> Result<f64, HalError> {
+        if !newtons.is_finite() || newtons <= 0.0 {
+            return Err(HalError::InvalidCommand(format!(
+                "force limit must be positive, got {newtons}"
+            )));
+        }
+        let limit = newtons.min(self.config.region.max_force());
+        self.config.force_limit = limit;
+        self.log(SafetyEventKind::LimitSet(limit));
+        Ok(limit)
+    }
+
+    fn safety_fault(&self) -> Option<String> {
+        self.fault.clone()
+    }
+}

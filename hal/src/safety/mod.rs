@@ -1,0 +1,7 @@
+//! The safety envelope: force limits and sensor deadlines enforced below the tree.
+
+mod envelope;
+mod limits;
+
+pub use envelope::{Safe, SafetyConfig, SafetyEvent, SafetyEventKind};
+pub use limits::BodyRegion;
