@@ -1,12 +1,13 @@
-//! Time for `redress run`: simulated steps or the machine's monotonic clock.
+//! Time for `redress run`: the tree reads the robot's clock; `--realtime` paces the
+//! simulation against the machine's monotonic clock.
 //!
 //! This is the only module that reads real time or sleeps, so every other part of the
 //! crate stays deterministic and testable with simulated time.
 
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use bt_core::{Clock, ManualClock};
+use hal::Hal;
 
 /// Real monotonic time since the clock was created.
 #[derive(Clone, Copy, Debug)]
@@ -35,80 +36,60 @@ impl Clock for MonotonicClock {
     }
 }
 
-/// Moves time on between two ticks of a tree.
-pub trait Pacer {
-    /// The clock the tree must read, sharing this pacer's notion of time.
-    fn clock(&self) -> Arc<dyn Clock>;
-    /// Let one tick period pass.
-    fn wait(&mut self);
-    /// Whether the time is the machine's real time (for the summary's wording).
-    fn is_realtime(&self) -> bool;
-}
-
-/// Simulated time: each wait advances a manual clock by exactly one period, instantly.
-#[derive(Clone, Debug)]
-pub struct Simulated {
+/// The tree's clock, following the robot's.
+///
+/// `hal::Clock` and `bt_core::Clock` are different traits (bt_core knows no robot), so
+/// the tree gets a manual clock that the runner sets to the HAL's time after stepping:
+/// the tree's time is the robot's time at every tick, and both stay deterministic.
+#[derive(Clone, Debug, Default)]
+pub struct RobotTime {
     clock: ManualClock,
-    period: Duration,
 }
 
-impl Simulated {
-    /// Simulated time starting at zero, advancing by `period` per tick.
-    pub fn new(period: Duration) -> Self {
-        Simulated {
-            clock: ManualClock::new(),
-            period,
+impl RobotTime {
+    /// A clock at the robot's current time.
+    pub fn new(robot: &dyn Hal) -> Self {
+        let t = RobotTime::default();
+        t.follow(robot);
+        t
+    }
+
+    /// Catch up with the robot's clock.
+    pub fn follow(&self, robot: &dyn Hal) {
+        self.clock.set(robot.clock().now());
+    }
+
+    /// The clock to give the tree; it shares this one's time.
+    pub fn clock(&self) -> ManualClock {
+        self.clock.clone()
+    }
+}
+
+/// How fast simulated time passes in wall time.
+#[derive(Clone, Copy, Debug)]
+pub enum Pace {
+    /// As fast as the machine computes (the default: CI, tests, batch runs).
+    Unpaced,
+    /// No faster than real time, to watch a run at the speed the robot would move.
+    Realtime(MonotonicClock),
+}
+
+impl Pace {
+    /// Real-time pacing from now.
+    pub fn realtime() -> Self {
+        Pace::Realtime(MonotonicClock::new())
+    }
+
+    /// Wait until `elapsed` (simulated time since the start) has passed in wall time too.
+    pub fn wait_until(&self, elapsed: Duration) {
+        if let Pace::Realtime(wall) = self
+            && let Some(left) = elapsed.checked_sub(wall.now())
+            && !left.is_zero()
+        {
+            std::thread::sleep(left);
         }
-    }
-}
-
-impl Pacer for Simulated {
-    fn clock(&self) -> Arc<dyn Clock> {
-        Arc::new(self.clock.clone())
-    }
-    fn wait(&mut self) {
-        self.clock.advance(self.period);
-    }
-    fn is_realtime(&self) -> bool {
-        false
-    }
-}
-
-/// Real time: each wait sleeps until the next multiple of the period.
-#[derive(Clone, Debug)]
-pub struct Realtime {
-    clock: MonotonicClock,
-    period: Duration,
-    next: Duration,
-}
-
-impl Realtime {
-    /// Real time starting now, with a tick every `period`.
-    pub fn new(period: Duration) -> Self {
-        Realtime {
-            clock: MonotonicClock::new(),
-            period,
-            next: Duration::ZERO,
-        }
-    }
-}
-
-impl Pacer for Realtime {
-    fn clock(&self) -> Arc<dyn Clock> {
-        Arc::new(self.clock)
-    }
-    fn wait(&mut self) {
-        // Deadlines are multiples of the period, so a slow tick does not shift later ones.
-        self.next = self.next.saturating_add(self.period);
-        let now = self.clock.now();
-        match self.next.checked_sub(now) {
-            Some(left) if !left.is_zero() => std::thread::sleep(left),
-            // Overran: start afresh from now rather than firing a burst of late ticks.
-            _ => self.next = now,
-        }
-    }
-    fn is_realtime(&self) -> bool {
-        true
+        // A machine slower than real time never sleeps, and never fires a burst either:
+        // simulated time only advances by the tick.
     }
 }
 
@@ -117,20 +98,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn simulated_time_advances_by_the_period() {
-        let mut p = Simulated::new(Duration::from_millis(10));
-        let c = p.clock();
-        assert_eq!(c.now(), Duration::ZERO);
-        p.wait();
-        p.wait();
-        assert_eq!(c.now(), Duration::from_millis(20));
-    }
-
-    #[test]
-    fn realtime_waits_at_least_one_period() {
-        let mut p = Realtime::new(Duration::from_millis(5));
-        let c = p.clock();
-        p.wait();
-        assert!(c.now() >= Duration::from_millis(5));
+    fn realtime_waits_until_the_simulated_time_has_passed() {
+        let p = Pace::realtime();
+        let started = Instant::now();
+        p.wait_until(Duration::from_millis(20));
+        assert!(started.elapsed() >= Duration::from_millis(20));
+        let started = Instant::now();
+        Pace::Unpaced.wait_until(Duration::from_secs(60));
+        assert!(
+            started.elapsed() < Duration::from_secs(1),
+            "unpaced never sleeps"
+        );
     }
 }

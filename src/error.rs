@@ -8,6 +8,9 @@ pub enum CliError {
     /// The tree file cannot be loaded; the report holds every finding.
     #[error(transparent)]
     Load(#[from] bt_core::LoadError),
+    /// The simulated world cannot be set up: a bad scenario or mesh file, located.
+    #[error("{0}")]
+    Sim(#[from] sim_hal::SimError),
     /// Writing the command's output failed.
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),

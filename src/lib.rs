@@ -1,8 +1,10 @@
 //! `redress`: behaviour-tree tasks for robotic wound redressing.
 //!
 //! The library behind the `redress` command. Trees are validated, drawn and run with the
-//! generic engine `bt_core`; this crate decides which leaves exist ([`registry`]), what they
-//! act on ([`World`]) and how results reach a person (miette reports, summaries).
+//! generic engine `bt_core`; this crate decides which leaves exist ([`registry`]: the
+//! built-ins and the [`skills`]), what they act on ([`Robot`]: the simulator behind the
+//! safety envelope, see [`world`]), how time passes ([`runner`]) and how results reach a
+//! person (miette reports, summaries).
 
 pub mod cli;
 pub mod clock;
@@ -11,8 +13,8 @@ pub mod error;
 pub mod progress;
 mod registry;
 pub mod runner;
-mod world;
+pub mod world;
 
 pub use error::CliError;
 pub use registry::registry;
-pub use world::World;
+pub use world::{Robot, SimRobot, Telemetry, TelemetryHandle};

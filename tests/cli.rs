@@ -323,15 +323,120 @@ fn run_still_running_at_the_time_limit_fails() {
 }
 
 #[test]
-fn run_in_real_time_sleeps_the_tick_period() {
+fn run_in_real_time_paces_the_simulation_by_the_wall_clock() {
     let text = r#"TreeFile(main: "m", trees: { "m": Tree(doc: "Short wait.",
         root: Action("Wait", { "duration": "50ms" })) })"#;
     let (_d, p) = tree_file("short.ron", text);
-    let started = std::time::Instant::now();
     let o = redress(&["run", s(&p), "-q", "--realtime", "--tick", "10ms"]);
     assert_eq!(code(&o), 0, "{}", all(&o));
-    assert!(started.elapsed() >= std::time::Duration::from_millis(50));
-    assert!(stdout(&o).contains("elapsed time: "), "{}", all(&o));
+    let out = stdout(&o);
+    assert!((simulated_seconds(&out) - 0.05).abs() < 1e-9, "{}", all(&o));
+    assert!(wall_seconds(&out) >= 0.05, "{}", all(&o));
+}
+
+/// The number after `wall time:` in a run summary, in seconds.
+fn wall_seconds(out: &str) -> f64 {
+    out.lines()
+        .find_map(|l| l.strip_prefix("wall time: "))
+        .and_then(|t| t.trim_end_matches('s').parse().ok())
+        .unwrap_or_else(|| panic!("no wall time in:\n{out}"))
+}
+
+#[test]
+fn run_reports_the_simulation_and_what_the_skin_felt() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let o = redress(&["run", s(&p), "-q"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let out = stdout(&o);
+    for expected in [
+        "simulation: LowerLeg (seed 0)",
+        "peak skin force: 0.00 N",
+        "peak F/T force: ",
+        "safety events: none",
+    ] {
+        assert!(out.contains(expected), "{expected} missing:\n{}", all(&o));
+    }
+    assert!(!out.contains("safety fault"), "{}", all(&o));
+}
+
+#[test]
+fn run_picks_the_site_and_seed_or_a_scenario_file() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    for (site, name) in [
+        ("hip", "Hip"),
+        ("sole", "PlantarSole"),
+        ("heel", "PosteriorHeel"),
+    ] {
+        let o = redress(&["run", s(&p), "-q", "--site", site, "--seed", "4"]);
+        assert_eq!(code(&o), 0, "{site}: {}", all(&o));
+        assert!(
+            stdout(&o).contains(&format!("simulation: {name} (seed 4)")),
+            "{}",
+            all(&o)
+        );
+    }
+    let (_e, scenario) = tree_file("hip.ron", "Scenario(site: Hip, seed: 9)\n");
+    let o = redress(&["run", s(&p), "-q", "--scenario", s(&scenario)]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(
+        stdout(&o).contains(&format!("simulation: {} (seed 9)", scenario.display())),
+        "{}",
+        all(&o)
+    );
+    let o = redress(&[
+        "run",
+        s(&p),
+        "-q",
+        "--scenario",
+        s(&scenario),
+        "--seed",
+        "2",
+    ]);
+    assert!(stdout(&o).contains("(seed 2)"), "--seed wins: {}", all(&o));
+}
+
+#[test]
+fn run_rejects_a_bad_scenario_with_its_location() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let (_e, scenario) = tree_file("bad_scenario.ron", "Scenario(\n  site: Elbow,\n)\n");
+    let o = redress(&["run", s(&p), "--scenario", s(&scenario)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(
+        stderr(&o).contains(&format!("error: {}:2:9", scenario.display())),
+        "{}",
+        all(&o)
+    );
+    assert!(stderr(&o).contains("Elbow"), "{}", all(&o));
+    assert!(stdout(&o).is_empty(), "{}", all(&o));
+    let o = redress(&["run", s(&p), "--scenario", "/nonexistent/scenario.ron"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(
+        stderr(&o).contains("cannot read the scenario"),
+        "{}",
+        all(&o)
+    );
+    let o = redress(&["run", s(&p), "--scenario", s(&scenario), "--site", "hip"]);
+    assert_eq!(code(&o), 2, "--scenario and --site conflict: {}", all(&o));
+    let o = redress(&["run", s(&p), "--site", "elbow"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+}
+
+#[test]
+fn the_touch_leg_procedure_runs_to_success_in_the_simulator() {
+    let touch = format!("{}/trees/touch_leg.ron", env!("CARGO_MANIFEST_DIR"));
+    let o = redress(&["validate", &touch]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(stderr(&o).is_empty(), "no findings: {}", all(&o));
+    let o = redress(&["run", &touch]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let out = stdout(&o);
+    assert!(out.contains("result: Success"), "{}", all(&o));
+    assert!(out.contains("force limit set to 15.0 N"), "{}", all(&o));
+    assert!(
+        stderr(&o).contains("log: touched the skin at"),
+        "{}",
+        all(&o)
+    );
 }
 
 #[test]
@@ -385,4 +490,25 @@ fn the_hello_example_validates_cleanly_and_runs_to_success() {
     for format in ["dot", "mermaid"] {
         assert_eq!(code(&redress(&["graph", &hello, "--format", format])), 0);
     }
+}
+
+#[test]
+fn the_press_too_hard_example_is_stopped_by_the_safety_envelope() {
+    let press = example("press_too_hard.ron");
+    let o = redress(&["validate", &press]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let o = redress(&["run", &press, "-q"]);
+    assert_eq!(code(&o), 1, "{}", all(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("failed node: press/Sequence/press_in"),
+        "{}",
+        all(&o)
+    );
+    assert!(
+        out.contains("reason: [safety] contact force"),
+        "{}",
+        all(&o)
+    );
+    assert!(out.contains("safety fault: "), "{}", all(&o));
 }

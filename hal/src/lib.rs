@@ -2,7 +2,8 @@
 //!
 //! Shared types (poses, wrenches, joint states, trajectories, skin meshes, camera images),
 //! one trait per device (arm, hand, force/torque sensor, camera, surface scanner, clock),
-//! the [`Hal`] bundle that a backend (simulator or real drivers) implements, and the
+//! the [`Hal`] bundle that a backend (simulator or real drivers) implements, the Panda's
+//! [`kinematics`] (URDF chain, FK, Jacobian, QP differential IK, reachability), and the
 //! [`safety`] envelope every backend goes through. Commands return at once; skills poll
 //! progress every tick, while the 1 kHz control loop lives in the backend. All poses are
 //! in the world frame unless a name says otherwise.
@@ -10,6 +11,7 @@
 pub mod bundle;
 pub mod device;
 pub mod error;
+pub mod kinematics;
 pub mod safety;
 pub mod types;
 
@@ -19,6 +21,10 @@ pub use device::{
     Motion, StopReason, SurfaceScanner,
 };
 pub use error::HalError;
+pub use kinematics::{
+    Chain, ChainError, IkConfig, IkError, IkSolution, IkSolver, Jacobian, Unreachable,
+    check_trajectory,
+};
 pub use types::{
     CameraFrame, CartesianTrajectory, DepthImage, Intrinsics, JointState, JointVector, Mask,
     MeshError, Pose, Stamped, SurfaceMesh, Vec3, Waypoint, Wrench,

@@ -15,7 +15,7 @@ use bt_core::syntax::FsProvider;
 use clap::{Parser, Subcommand};
 
 use crate::diagnostics::Renderer;
-use crate::{CliError, World, registry};
+use crate::{CliError, Robot, registry};
 
 /// Behaviour-tree tasks for robotic wound redressing.
 #[derive(Debug, Parser)]
@@ -33,7 +33,7 @@ enum Command {
     Nodes(nodes::Args),
     /// Draw a tree as a Graphviz dot or Mermaid graph.
     Graph(graph::Args),
-    /// Run a tree against the world, in simulated or real time.
+    /// Run a tree against the simulated robot.
     Run(run::Args),
 }
 
@@ -126,7 +126,7 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
 }
 
 /// Load tree `tree` (or the file's main) for running or drawing; warnings go to `io.err`.
-fn load_tree(path: &Path, tree: Option<&str>, io: &mut Io<'_>) -> Result<Tree<World>, CliError> {
+fn load_tree(path: &Path, tree: Option<&str>, io: &mut Io<'_>) -> Result<Tree<Robot>, CliError> {
     let loaded = bt_core::load(&registry(), &FsProvider, path, tree)?;
     write!(io.err, "{}", io.renderer.render_report(&loaded.report))?;
     Ok(loaded.tree)

@@ -1,17 +1,17 @@
-//! `redress run`: tick a tree to completion and say how it ended.
+//! `redress run`: tick a tree against the simulated robot and say how it ended.
 
 use std::path::PathBuf;
 use std::time::Duration;
 
 use bt_core::duration::{format_duration, parse_duration};
 use bt_core::{Status, Tree};
+use sim_hal::{Scenario, Site};
 
 use super::{Exit, Io, load_tree};
-use crate::CliError;
-use crate::World;
-use crate::clock::{Pacer, Realtime, Simulated};
 use crate::progress::Progress;
-use crate::runner::{self, Finish, Outcome};
+use crate::runner::{self, Finish, Outcome, Settings};
+use crate::world::{Telemetry, describe};
+use crate::{CliError, Robot, SimRobot};
 
 /// Arguments of `redress run`.
 #[derive(Debug, clap::Args)]
@@ -21,13 +21,22 @@ pub struct Args {
     /// Tree to run (default: the file's main).
     #[arg(long, value_name = "NAME")]
     tree: Option<String>,
-    /// Time between two ticks, e.g. `10ms`.
+    /// A scenario file (site, tissue, noise, faults, seed) for the simulator.
+    #[arg(long, value_name = "FILE", conflicts_with = "site")]
+    scenario: Option<PathBuf>,
+    /// Wound site of the default scenario.
+    #[arg(long, value_enum, default_value_t = SiteArg::Leg)]
+    site: SiteArg,
+    /// Seed of the simulation (default 0, or the scenario file's seed).
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// Robot time between two ticks, e.g. `10ms`; the simulator steps 1 ms at a time.
     #[arg(long, value_name = "DURATION", default_value = "10ms", value_parser = tick_period)]
     tick: Duration,
     /// Give up (and halt the tree) when it is still running after this long, e.g. `10min`.
     #[arg(long, value_name = "DURATION", default_value = "600s", value_parser = parse_duration)]
     max_time: Duration,
-    /// Use the machine's clock and sleep between ticks instead of simulating time.
+    /// Pace the simulation so that it runs no faster than real time.
     #[arg(long)]
     realtime: bool,
     /// Do not print log lines and leaf transitions while running.
@@ -35,7 +44,31 @@ pub struct Args {
     quiet: bool,
 }
 
-/// A tick period: a duration greater than zero (zero would never let simulated time pass).
+/// The sites of `--site`, by the names clinicians use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SiteArg {
+    /// Lower leg (venous ulcer).
+    Leg,
+    /// Hip (pressure ulcer).
+    Hip,
+    /// Plantar sole.
+    Sole,
+    /// Posterior heel.
+    Heel,
+}
+
+impl From<SiteArg> for Site {
+    fn from(s: SiteArg) -> Self {
+        match s {
+            SiteArg::Leg => Site::LowerLeg,
+            SiteArg::Hip => Site::Hip,
+            SiteArg::Sole => Site::PlantarSole,
+            SiteArg::Heel => Site::PosteriorHeel,
+        }
+    }
+}
+
+/// A tick period: a duration greater than zero (zero would never let time pass).
 fn tick_period(s: &str) -> Result<Duration, String> {
     match parse_duration(s)? {
         d if d.is_zero() => Err("the tick period must be greater than zero".into()),
@@ -43,48 +76,95 @@ fn tick_period(s: &str) -> Result<Duration, String> {
     }
 }
 
+impl Args {
+    /// The scenario to simulate: the file, or the site's default; `--seed` wins.
+    fn scenario(&self) -> Result<Scenario, CliError> {
+        let mut s = match &self.scenario {
+            Some(path) => Scenario::load(path)?,
+            None => Scenario::new(self.site.into(), 0),
+        };
+        if let Some(seed) = self.seed {
+            s.seed = seed;
+        }
+        Ok(s)
+    }
+}
+
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     let mut tree = load_tree(&args.file, args.tree.as_deref(), io)?;
+    let scenario = args.scenario()?;
+    let sim = SimRobot::new(scenario)?;
+    let world = match &args.scenario {
+        Some(path) => format!("{} (seed {})", path.display(), sim.scenario().seed),
+        None => format!("{:?} (seed {})", sim.scenario().site, sim.scenario().seed),
+    };
+    let telemetry = sim.telemetry();
+    let mut robot = sim.into_robot();
     if !args.quiet {
         let progress = Progress::stderr(tree.nodes());
         tree.add_observer(Box::new(progress));
     }
-    let mut pacer: Box<dyn Pacer> = if args.realtime {
-        Box::new(Realtime::new(args.tick))
-    } else {
-        Box::new(Simulated::new(args.tick))
+    let settings = Settings {
+        tick: args.tick,
+        max_time: args.max_time,
+        realtime: args.realtime,
     };
-    let outcome = runner::run(&mut tree, &mut World, pacer.as_mut(), args.max_time);
-    summarise(&tree, &outcome, pacer.is_realtime(), io)?;
+    let outcome = runner::run(&mut tree, &mut robot, &settings);
+    summarise(&tree, &outcome, &world, &telemetry.snapshot(), io)?;
     Ok(match outcome.finish {
         Finish::Done(Status::Success) => Exit::Success,
-        Finish::Done(_) | Finish::StillRunning => Exit::Failure,
+        Finish::Done(_) | Finish::StillRunning | Finish::Backend(_) => Exit::Failure,
     })
 }
 
 fn summarise(
-    tree: &Tree<World>,
+    tree: &Tree<Robot>,
     o: &Outcome,
-    realtime: bool,
+    world: &str,
+    t: &Telemetry,
     io: &mut Io<'_>,
 ) -> std::io::Result<()> {
     let out = &mut *io.out;
-    let time = if realtime {
-        "elapsed time"
-    } else {
-        "simulated time"
-    };
-    match o.finish {
+    match &o.finish {
         Finish::Done(s) => writeln!(out, "result: {s}")?,
         Finish::StillRunning => writeln!(
             out,
             "result: still running after {} (halted)",
             format_duration(o.elapsed)
         )?,
+        Finish::Backend(e) => writeln!(out, "result: robot failure (halted): {e}")?,
     }
     writeln!(out, "tree: {}", tree.name())?;
+    writeln!(out, "simulation: {world}")?;
     writeln!(out, "ticks: {}", o.ticks)?;
-    writeln!(out, "{time}: {:.3}s", o.elapsed.as_secs_f64())?;
+    writeln!(out, "simulated time: {:.3}s", o.elapsed.as_secs_f64())?;
+    writeln!(out, "wall time: {:.3}s", o.wall.as_secs_f64())?;
+    let when = if t.peak_skin_force > 0.0 {
+        format!(" at {:.3}s", t.peak_skin_force_at.as_secs_f64())
+    } else {
+        String::new()
+    };
+    writeln!(
+        out,
+        "peak skin force: {:.2} N{when} (true contact force, from the simulator)",
+        t.peak_skin_force
+    )?;
+    writeln!(
+        out,
+        "peak F/T force: {:.2} N (measured, with sensor noise)",
+        t.peak_ft_force
+    )?;
+    if t.safety_events.is_empty() {
+        writeln!(out, "safety events: none")?;
+    } else {
+        writeln!(out, "safety events:")?;
+        for e in &t.safety_events {
+            writeln!(out, "  {:.3}s  {}", e.time.as_secs_f64(), describe(&e.kind))?;
+        }
+    }
+    if let Some(fault) = &t.safety_fault {
+        writeln!(out, "safety fault: {fault} (still active)")?;
+    }
     if o.finish == Finish::Done(Status::Failure) {
         match tree.failure() {
             Some(f) => {

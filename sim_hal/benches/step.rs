@@ -1,0 +1,76 @@
+//! One 1 ms physics step of the two-arm scene with the fingertip pressing on a
+//! 20k-triangle leg (both arms tracking, contact, F/T, hand, cameras' poses).
+
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Hal, Pose, Vec3};
+use nalgebra::{Translation3, UnitQuaternion};
+use sim_hal::{Resolution, Scenario, Sim, Site};
+
+fn down_at(p: Vec3) -> Pose {
+    Pose::from_parts(
+        Translation3::from(p),
+        UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0),
+    )
+}
+
+fn follow(s: &mut Sim, id: ArmId, to: Pose, secs: f64, mode: ControlMode) {
+    let from = s.arm(id).unwrap().state().tool;
+    let t = CartesianTrajectory::straight(
+        from,
+        to,
+        Duration::from_secs_f64(secs),
+        Duration::from_millis(10),
+    )
+    .unwrap();
+    s.arm(id)
+        .unwrap()
+        .command(ArmCommand::Follow {
+            trajectory: t,
+            mode,
+        })
+        .unwrap();
+}
+
+fn step(c: &mut Criterion) {
+    let mut scenario = Scenario::new(Site::LowerLeg, 1);
+    scenario.resolution = Resolution::Fine;
+    let mut s = Sim::new(scenario).unwrap();
+    let triangles = s.anatomy().mesh.triangles().len();
+    assert!(triangles >= 20_000, "{triangles} triangles");
+    let wound = s.anatomy().wound;
+    let k = 500.0;
+    let press = ControlMode::Impedance {
+        stiffness: [k, k, k, 50.0, 50.0, 50.0],
+        damping: [45.0; 6],
+        residual: None,
+    };
+    follow(
+        &mut s,
+        ArmId::Hand,
+        down_at(wound - Vec3::new(0.0, 0.0, 0.005)),
+        1.5,
+        press,
+    );
+    follow(
+        &mut s,
+        ArmId::Gripper,
+        down_at(wound + Vec3::new(0.06, 0.0, 0.04)),
+        1.5,
+        ControlMode::Position,
+    );
+    for _ in 0..2000 {
+        s.control_step().unwrap();
+    }
+    assert!(
+        s.skin_force().norm() > 0.5,
+        "the fingertip presses on the skin"
+    );
+    c.bench_function("physics_step_two_arms_contact_20k_triangles", |b| {
+        b.iter(|| s.control_step().unwrap())
+    });
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);

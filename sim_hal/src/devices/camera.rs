@@ -1,0 +1,130 @@
+//! Simulated RGB-D camera: depth by ray casting the skin, masks by projection.
+//!
+//! Each pixel's ray (pinhole model) is cast against the true skin mesh; the hit distance
+//! along the optical axis is the depth. A pixel is `fingertip` when its ray passes within
+//! the fingertip sphere before it reaches the skin, and `tape` when its skin hit lies
+//! under one of the scenario's tape strips (a rectangle in the horizontal plane).
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use hal::{Camera, CameraFrame, DepthImage, Health, Intrinsics, Mask, Pose, SurfaceMesh, Vec3};
+use parry3d_f64::query::{Ray, RayCast};
+
+/// A camera: where it is, what it sees.
+pub struct SimCamera {
+    pub(crate) intrinsics: Intrinsics,
+    pub(crate) pose: Pose,
+    pub(crate) skin: Arc<SurfaceMesh>,
+    pub(crate) fingertip: Option<(Vec3, f64)>,
+    pub(crate) tapes: Vec<Strip>,
+    pub(crate) now: Duration,
+}
+
+/// A tape rectangle: centre, unit direction of its length, half length, half width.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Strip {
+    pub center: Vec3,
+    pub dir: Vec3,
+    pub half_length: f64,
+    pub half_width: f64,
+}
+
+impl Strip {
+    fn covers(&self, p: &Vec3) -> bool {
+        let d = p - self.center;
+        let across = Vec3::new(-self.dir.y, self.dir.x, 0.0);
+        d.dot(&self.dir).abs() <= self.half_length && d.dot(&across).abs() <= self.half_width
+    }
+}
+
+impl SimCamera {
+    pub(crate) fn new(skin: Arc<SurfaceMesh>, pose: Pose) -> Self {
+        // 80×60 pixels, 60° horizontal field of view: enough to find a tape edge, cheap
+        // enough to render on demand.
+        let (w, h) = (80u32, 60u32);
+        let f = (w as f64 / 2.0) / (30f64.to_radians()).tan();
+        let intrinsics = Intrinsics {
+            width: w,
+            height: h,
+            fx: f,
+            fy: f,
+            cx: w as f64 / 2.0,
+            cy: h as f64 / 2.0,
+        };
+        SimCamera {
+            intrinsics,
+            pose,
+            skin,
+            fingertip: None,
+            tapes: Vec::new(),
+            now: Duration::ZERO,
+        }
+    }
+
+    fn render(&self) -> CameraFrame {
+        let Intrinsics { width, height, .. } = self.intrinsics;
+        let mut depth = DepthImage {
+            width,
+            height,
+            data: vec![f32::NAN; (width * height) as usize],
+        };
+        let mut tip = Mask::new(width, height);
+        let mut tape = Mask::new(width, height);
+        let origin = self.pose.translation.vector;
+        for v in 0..height {
+            for u in 0..width {
+                let d_cam = self
+                    .intrinsics
+                    .back_project(u as f64 + 0.5, v as f64 + 0.5, 1.0);
+                let dir = self.pose.rotation * d_cam;
+                let ray = Ray::new(origin.into(), dir);
+                let hit = self.skin.trimesh().cast_local_ray(&ray, 5.0, false);
+                if let Some(t) = hit {
+                    depth.data[(v * width + u) as usize] = t as f32;
+                    let p = origin + dir * t;
+                    tape.set(u, v, self.tapes.iter().any(|s| s.covers(&p)));
+                }
+                if let Some((c, r)) = self.fingertip
+                    && let Some(t_tip) = ray_sphere(&origin, &dir, &c, r)
+                    && hit.is_none_or(|t| t_tip < t)
+                {
+                    tip.set(u, v, true);
+                }
+            }
+        }
+        CameraFrame {
+            stamp: self.now,
+            depth,
+            tape,
+            fingertip: tip,
+        }
+    }
+}
+
+/// Ray parameter of the first hit of `o + t·d` (d not normalised; t in units of d) with a sphere.
+fn ray_sphere(o: &Vec3, d: &Vec3, c: &Vec3, r: f64) -> Option<f64> {
+    let oc = o - c;
+    let (a, b, cc) = (d.dot(d), 2.0 * oc.dot(d), oc.dot(&oc) - r * r);
+    let disc = b * b - 4.0 * a * cc;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = (-b - disc.sqrt()) / (2.0 * a);
+    (t > 0.0).then_some(t)
+}
+
+impl Camera for SimCamera {
+    fn frame(&self) -> Option<CameraFrame> {
+        Some(self.render())
+    }
+    fn intrinsics(&self) -> Intrinsics {
+        self.intrinsics
+    }
+    fn pose(&self) -> Pose {
+        self.pose
+    }
+    fn health(&self) -> Health {
+        Health::Ok
+    }
+}

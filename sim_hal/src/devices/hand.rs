@@ -1,0 +1,88 @@
+//! Simulated RH56 hand: joint angles move towards their targets at the hand's speed.
+
+use hal::device::{HAND_DOFS, HandUnits};
+use hal::{Finger, HalError, Hand, Health, Pose};
+use nalgebra::{Translation3, UnitQuaternion};
+
+/// Full-range travel time of an RH56 finger (≈ 0.8 s open to closed, Inspire RH56 data
+/// sheet), as units per second.
+const SPEED: f64 = 1000.0 / 0.8;
+
+/// Finger tips relative to the hand's tool frame (the index fingertip with the nail).
+fn tip_offset(f: Finger) -> Pose {
+    let (y, z) = match f {
+        Finger::Index => (0.0, 0.0),
+        Finger::Middle => (0.02, -0.005),
+        Finger::Ring => (0.04, -0.01),
+        Finger::Little => (0.06, -0.02),
+        Finger::Thumb => (-0.04, -0.03),
+    };
+    Pose::from_parts(Translation3::new(0.0, y, z), UnitQuaternion::identity())
+}
+
+/// The hand's state.
+pub struct SimHand {
+    pub(crate) angles: [f64; HAND_DOFS],
+    pub(crate) target: HandUnits,
+    pub(crate) force_limits: HandUnits,
+    pub(crate) tool: Pose,
+}
+
+impl SimHand {
+    pub(crate) fn new() -> Self {
+        SimHand {
+            angles: [1000.0; HAND_DOFS],
+            target: [1000; HAND_DOFS],
+            force_limits: [500; HAND_DOFS],
+            tool: Pose::identity(),
+        }
+    }
+
+    pub(crate) fn step(&mut self, dt: f64, tool: Pose) {
+        self.tool = tool;
+        for (a, t) in self.angles.iter_mut().zip(self.target) {
+            let d = (t as f64 - *a).clamp(-SPEED * dt, SPEED * dt);
+            *a += d;
+        }
+    }
+}
+
+fn check(v: &HandUnits, what: &str) -> Result<(), HalError> {
+    match v.iter().position(|x| *x > 1000) {
+        Some(i) => Err(HalError::InvalidCommand(format!(
+            "hand {what} {} of DOF {} is above 1000",
+            v[i],
+            i + 1
+        ))),
+        None => Ok(()),
+    }
+}
+
+impl Hand for SimHand {
+    fn set_angles(&mut self, angles: HandUnits) -> Result<(), HalError> {
+        check(&angles, "angle")?;
+        self.target = angles;
+        Ok(())
+    }
+    fn set_force_limits(&mut self, forces: HandUnits) -> Result<(), HalError> {
+        check(&forces, "force")?;
+        self.force_limits = forces;
+        Ok(())
+    }
+    fn angles(&self) -> HandUnits {
+        self.angles.map(|a| a.round() as u16)
+    }
+    fn forces(&self) -> HandUnits {
+        // No object in the hand yet: grasps arrive with the tape model.
+        [0; HAND_DOFS]
+    }
+    fn fingertip(&self, finger: Finger) -> Pose {
+        self.tool * tip_offset(finger)
+    }
+    fn nail_finger(&self) -> Finger {
+        Finger::Index
+    }
+    fn health(&self) -> Health {
+        Health::Ok
+    }
+}

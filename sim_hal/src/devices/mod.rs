@@ -1,0 +1,7 @@
+//! Simulated devices. Each holds what it reports; [`crate::Sim`] updates them every step.
+
+pub mod arm;
+pub mod camera;
+pub mod force_torque;
+pub mod hand;
+pub mod scanner;

@@ -1,0 +1,283 @@
+//! Scenario files (RON): which site, its materials, sensor noise, injected faults, seed.
+//!
+//! ```ron
+//! Scenario(
+//!     site: LowerLeg,          // LowerLeg | Hip | PlantarSole | PosteriorHeel
+//!     seed: 7,                 // same seed, same run, bit for bit
+//!     resolution: Coarse,      // Coarse (~5k triangles) | Fine (~20k)
+//!     mesh: None,              // Some("leg.obj"): a scanned skin instead of the procedural one
+//!     tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45, damping: 60.0, friction: 0.5),
+//!     noise: (ft_force_n: 0.05, ft_torque_nm: 0.002, scan_mm: 0.5),
+//!     tapes: [(length_mm: 120.0, width_mm: 25.0, angle_deg: 0.0)],   // around the wound
+//!     faults: [FtDropout(from_s: 1.0, until_s: 1.5)],
+//! )
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::anatomy::{Resolution, Site};
+use crate::contact::Tissue;
+use crate::error::SimError;
+
+/// Sensor noise levels (standard deviations).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Noise {
+    /// F/T force noise per axis, N. Default 0.05 N: of the order of the Axia80-M20's
+    /// resolution (ATI Axia80 data sheet).
+    pub ft_force_n: f64,
+    /// F/T torque noise per axis, N·m.
+    pub ft_torque_nm: f64,
+    /// Scanner reconstruction noise along the surface normal, mm. Default 0.5 mm, a
+    /// typical accuracy of structured-light depth cameras at 0.3–0.5 m.
+    pub scan_mm: f64,
+}
+
+impl Default for Noise {
+    fn default() -> Self {
+        Noise {
+            ft_force_n: 0.05,
+            ft_torque_nm: 0.002,
+            scan_mm: 0.5,
+        }
+    }
+}
+
+/// A strip of tape on the skin, placed relative to the wound point: a rectangle in the
+/// horizontal plane, draped onto the skin below it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TapeStrip {
+    /// Centre offset from the wound along x, mm.
+    #[serde(default)]
+    pub along_mm: f64,
+    /// Centre offset from the wound along y, mm.
+    #[serde(default)]
+    pub across_mm: f64,
+    /// Length, mm.
+    pub length_mm: f64,
+    /// Width, mm (surgical tapes: 12.5, 25 or 50 mm).
+    pub width_mm: f64,
+    /// Direction of the length from the x axis, degrees.
+    #[serde(default)]
+    pub angle_deg: f64,
+}
+
+/// A fault injected at a time (seconds of simulated time).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Fault {
+    /// The F/T sensor stops delivering data (its last sample grows stale).
+    FtDropout {
+        /// Start, s.
+        from_s: f64,
+        /// End, s.
+        until_s: f64,
+    },
+    /// The F/T sensor reads an extra force along world −z (a spike or a push), N.
+    FtSpike {
+        /// Start, s.
+        from_s: f64,
+        /// End, s.
+        until_s: f64,
+        /// Added force, N.
+        force_n: f64,
+    },
+}
+
+/// A simulated setting: site, materials, noise, faults, seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// The wound site.
+    pub site: Site,
+    /// Seed of every random number in the run.
+    #[serde(default)]
+    pub seed: u64,
+    /// Tessellation of the procedural skin.
+    #[serde(default = "coarse")]
+    pub resolution: Resolution,
+    /// A mesh file to use as the skin instead of the procedural surface (relative to the
+    /// scenario file).
+    #[serde(default)]
+    pub mesh: Option<PathBuf>,
+    /// Skin and tissue mechanics.
+    #[serde(default)]
+    pub tissue: Tissue,
+    /// Sensor noise.
+    #[serde(default)]
+    pub noise: Noise,
+    /// Tape strips on the skin (seen in the cameras' tape masks).
+    #[serde(default)]
+    pub tapes: Vec<TapeStrip>,
+    /// Injected faults.
+    #[serde(default)]
+    pub faults: Vec<Fault>,
+}
+
+fn coarse() -> Resolution {
+    Resolution::Coarse
+}
+
+impl Scenario {
+    /// The default scenario of a site.
+    pub fn new(site: Site, seed: u64) -> Self {
+        Scenario {
+            site,
+            seed,
+            resolution: Resolution::Coarse,
+            mesh: None,
+            tissue: Tissue::default(),
+            noise: Noise::default(),
+            tapes: Vec::new(),
+            faults: Vec::new(),
+        }
+    }
+
+    /// Read and check a scenario file; errors carry file, line and column.
+    pub fn load(path: &Path) -> Result<Self, SimError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Scenario {
+            path: path.display().to_string(),
+            line: 1,
+            column: 1,
+            message: format!("cannot read the scenario: {e}"),
+        })?;
+        let mut s = Self::parse(&path.display().to_string(), &text)?;
+        if let (Some(mesh), Some(dir)) = (&s.mesh, path.parent()) {
+            s.mesh = Some(dir.join(mesh));
+        }
+        Ok(s)
+    }
+
+    /// Parse and check scenario text; `name` is used in messages.
+    pub fn parse(name: &str, text: &str) -> Result<Self, SimError> {
+        let s: Scenario = ron::from_str(text).map_err(|e| SimError::Scenario {
+            path: name.to_string(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
+        s.check().map_err(|(field, message)| {
+            let (line, column) = locate(text, field);
+            SimError::Scenario {
+                path: name.to_string(),
+                line,
+                column,
+                message,
+            }
+        })?;
+        Ok(s)
+    }
+
+    /// Values that parse but make no physical sense: (field to point at, message).
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        let t = &self.tissue;
+        let positive = [("tissue.youngs_modulus_kpa", t.youngs_modulus_kpa)];
+        let non_negative = [
+            ("tissue.damping", t.damping),
+            ("tissue.friction", t.friction),
+            ("noise.ft_force_n", self.noise.ft_force_n),
+            ("noise.ft_torque_nm", self.noise.ft_torque_nm),
+            ("noise.scan_mm", self.noise.scan_mm),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((name, format!("{name} must be a positive number, found {v}")));
+            }
+        }
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err((name, format!("{name} must be a number ≥ 0, found {v}")));
+            }
+        }
+        if !(0.0..0.5).contains(&t.poisson) {
+            return Err((
+                "tissue.poisson",
+                format!("tissue.poisson must be in [0, 0.5), found {}", t.poisson),
+            ));
+        }
+        for tape in &self.tapes {
+            if !(tape.length_mm > 0.0
+                && tape.width_mm > 0.0
+                && tape.length_mm.is_finite()
+                && tape.width_mm.is_finite())
+            {
+                return Err((
+                    "tapes",
+                    format!("tape {tape:?}: length_mm and width_mm must be positive"),
+                ));
+            }
+        }
+        for f in &self.faults {
+            let (a, b) = match *f {
+                Fault::FtDropout { from_s, until_s }
+                | Fault::FtSpike {
+                    from_s, until_s, ..
+                } => (from_s, until_s),
+            };
+            if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b) {
+                return Err(("faults", format!("fault {f:?}: needs 0 ≤ from_s < until_s")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Line and column of the last component of a dotted field name in the text (1:1 if absent).
+fn locate(text: &str, field: &str) -> (usize, usize) {
+    let key = field.rsplit('.').next().unwrap_or(field);
+    let Some(at) = text.find(key) else {
+        return (1, 1);
+    };
+    let line = text[..at].matches('\n').count() + 1;
+    let column = text[..at]
+        .rsplit('\n')
+        .next()
+        .map(|l| l.chars().count())
+        .unwrap_or(0)
+        + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_documented_example() {
+        let s = Scenario::parse(
+            "s.ron",
+            "Scenario(site: Hip, seed: 3, faults: [FtDropout(from_s: 1.0, until_s: 1.5)], noise: (scan_mm: 1.0))",
+        )
+        .unwrap();
+        assert_eq!(s.site, Site::Hip);
+        assert_eq!(s.noise.scan_mm, 1.0);
+        assert_eq!(s.noise.ft_force_n, 0.05, "unset fields keep their defaults");
+    }
+
+    #[test]
+    fn errors_are_located_and_say_what_was_expected() {
+        let e = Scenario::parse("s.ron", "Scenario(\n  site: Elbow,\n)").unwrap_err();
+        let SimError::Scenario {
+            line,
+            column,
+            message,
+            ..
+        } = &e
+        else {
+            panic!("{e}")
+        };
+        assert_eq!((*line, *column), (2, 9), "{message}");
+        assert!(message.contains("Elbow"), "{message}");
+        let e = Scenario::parse("s.ron", "Scenario(site: Hip, sed: 1)").unwrap_err();
+        assert!(e.to_string().contains("sed"), "{e}");
+        let e =
+            Scenario::parse("s.ron", "Scenario(site: Hip,\n  tissue: (poisson: 0.7))").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("s.ron:2:12: tissue.poisson must be in [0, 0.5)"),
+            "{e}"
+        );
+    }
+}

@@ -1,0 +1,287 @@
+//! The simulator: a fixed 1 kHz step over two arms, a hand, an F/T sensor, two cameras
+//! and a scanner around one patient. Seeded and single-threaded: the same scenario gives
+//! the same run, bit for bit.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use hal::kinematics::Chain;
+use hal::{
+    Arm, ArmId, Camera, CameraId, Clock, ForceTorque, Hal, HalError, Hand, JointVector, Pose,
+    SurfaceMesh, SurfaceScanner, Vec3, Wrench,
+};
+use nalgebra::{Translation3, UnitQuaternion};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use crate::anatomy::{Anatomy, load_mesh};
+use crate::clock::SimClock;
+use crate::contact::{Tissue, sphere_contact};
+use crate::devices::arm::SimArm;
+use crate::devices::camera::{SimCamera, Strip};
+use crate::devices::force_torque::SimForceTorque;
+use crate::devices::hand::SimHand;
+use crate::devices::scanner::SimScanner;
+use crate::error::SimError;
+use crate::scenario::{Fault, Scenario};
+
+/// Control and physics period.
+pub const PERIOD: Duration = Duration::from_millis(1);
+/// Radius of the fingertip with its nail cap, m (RH56 fingertip pad ≈ 16 mm wide).
+pub const FINGERTIP_RADIUS: f64 = 0.008;
+/// Radius of the gripper's fingertip pads, m.
+pub const GRIPPER_RADIUS: f64 = 0.010;
+/// Flange to fingertip of the hand arm (F/T sensor 0.03 m + RH56 hand to index tip 0.15 m).
+pub const HAND_TOOL: f64 = 0.18;
+/// Flange to the gripper's pads (Franka Hand TCP, 0.1034 m).
+pub const GRIPPER_TOOL: f64 = 0.1034;
+/// The F/T sensor sits this far behind the fingertip, along the tool z axis.
+const SENSOR_BEHIND_TIP: f64 = 0.15;
+
+/// Franka's "ready" configuration: elbow up, flange pointing down.
+pub fn ready_pose() -> JointVector {
+    use std::f64::consts::PI;
+    JointVector::from([
+        0.0,
+        -PI / 4.0,
+        0.0,
+        -3.0 * PI / 4.0,
+        0.0,
+        PI / 2.0,
+        PI / 4.0,
+    ])
+}
+
+fn along_z(d: f64) -> Pose {
+    Pose::from_parts(Translation3::new(0.0, 0.0, d), UnitQuaternion::identity())
+}
+
+/// The simulated world.
+pub struct Sim {
+    scenario: Scenario,
+    clock: SimClock,
+    anatomy: Anatomy,
+    skin: Arc<SurfaceMesh>,
+    tissue: Tissue,
+    hand_arm: SimArm,
+    gripper_arm: SimArm,
+    hand: SimHand,
+    ft: SimForceTorque,
+    wrist: SimCamera,
+    scene: SimCamera,
+    scanner: SimScanner,
+    rng: ChaCha8Rng,
+    force_noise: Normal<f64>,
+    torque_noise: Normal<f64>,
+    hand_contact: Option<crate::contact::Contact>,
+}
+
+impl Sim {
+    /// Build the world of a scenario.
+    pub fn new(scenario: Scenario) -> Result<Self, SimError> {
+        let mut anatomy = scenario.site.anatomy(scenario.resolution);
+        if let Some(path) = &scenario.mesh {
+            anatomy.mesh = load_mesh(path)?;
+            anatomy.wound = anatomy.mesh.closest(&anatomy.wound).point;
+        }
+        let skin = Arc::new(anatomy.mesh.clone());
+        let chain = Chain::panda().map_err(|e| SimError::Kinematics(e.to_string()))?;
+        let q = ready_pose();
+        let hand_base = Pose::from_parts(
+            Translation3::new(0.0, -0.35, 0.0),
+            UnitQuaternion::identity(),
+        );
+        let gripper_base = Pose::from_parts(
+            Translation3::new(0.0, 0.35, 0.0),
+            UnitQuaternion::identity(),
+        );
+        let hand_arm = SimArm::new(chain.clone().with_tool(along_z(HAND_TOOL)), hand_base, q);
+        let gripper_arm = SimArm::new(chain.with_tool(along_z(GRIPPER_TOOL)), gripper_base, q);
+        let wrist = SimCamera::new(skin.clone(), wrist_camera(&hand_arm.tool()));
+        // Scene camera 0.8 m above the wound, looking straight down (optical z = world −z).
+        let down = UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0);
+        let scene_pose = Pose::from_parts((anatomy.wound + Vec3::new(0.0, 0.0, 0.8)).into(), down);
+        let mut scene = SimCamera::new(skin.clone(), scene_pose);
+        let strips: Vec<Strip> = scenario
+            .tapes
+            .iter()
+            .map(|t| {
+                let a = t.angle_deg.to_radians();
+                Strip {
+                    center: anatomy.wound + Vec3::new(t.along_mm, t.across_mm, 0.0) * 1e-3,
+                    dir: Vec3::new(a.cos(), a.sin(), 0.0),
+                    half_length: t.length_mm * 0.5e-3,
+                    half_width: t.width_mm * 0.5e-3,
+                }
+            })
+            .collect();
+        scene.tapes = strips.clone();
+        let mut wrist = wrist;
+        wrist.tapes = strips;
+        let noise = scenario.noise;
+        let bad = |what: &str, e: rand_distr::NormalError| SimError::Scenario {
+            path: "scenario".into(),
+            line: 1,
+            column: 1,
+            message: format!("{what}: {e}"),
+        };
+        let mut sim = Sim {
+            clock: SimClock::default(),
+            skin: skin.clone(),
+            tissue: scenario.tissue,
+            hand_arm,
+            gripper_arm,
+            hand: SimHand::new(),
+            ft: SimForceTorque::new(),
+            wrist,
+            scene,
+            // Independent streams: the scanner's draws do not shift the sensor noise.
+            scanner: SimScanner::new(skin, noise.scan_mm * 1e-3, scenario.seed ^ 0x5CA4),
+            rng: ChaCha8Rng::seed_from_u64(scenario.seed),
+            force_noise: Normal::new(0.0, noise.ft_force_n)
+                .map_err(|e| bad("noise.ft_force_n", e))?,
+            torque_noise: Normal::new(0.0, noise.ft_torque_nm)
+                .map_err(|e| bad("noise.ft_torque_nm", e))?,
+            hand_contact: None,
+            anatomy,
+            scenario,
+        };
+        sim.sense();
+        Ok(sim)
+    }
+
+    /// The patient's anatomy (true surface).
+    pub fn anatomy(&self) -> &Anatomy {
+        &self.anatomy
+    }
+
+    /// The scenario this world was built from.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// True force of the skin on the fingertip, N (world frame): what the skin feels.
+    pub fn skin_force(&self) -> Vec3 {
+        let v = self.hand_arm.state().tool_velocity;
+        self.hand_contact
+            .map(|c| c.force(&v))
+            .unwrap_or_else(Vec3::zeros)
+    }
+
+    /// Every number that describes the world's state, for determinism checks.
+    pub fn snapshot(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        for arm in [&self.hand_arm, &self.gripper_arm] {
+            out.extend(arm.joints().iter());
+            out.extend(arm.tool().to_homogeneous().iter());
+            out.extend(arm.contact_force.iter());
+        }
+        let w = self.ft.wrench().value;
+        out.extend(w.force.iter().chain(w.torque.iter()));
+        out.push(self.clock.now().as_secs_f64());
+        out
+    }
+
+    fn fault_active(&self, now: f64) -> (bool, f64) {
+        let mut dropout = false;
+        let mut spike = 0.0;
+        for f in &self.scenario.faults {
+            match *f {
+                Fault::FtDropout { from_s, until_s } if (from_s..until_s).contains(&now) => {
+                    dropout = true
+                }
+                Fault::FtSpike {
+                    from_s,
+                    until_s,
+                    force_n,
+                } if (from_s..until_s).contains(&now) => spike += force_n,
+                _ => {}
+            }
+        }
+        (dropout, spike)
+    }
+
+    /// Contacts, sensors and cameras from the arms' current state.
+    fn sense(&mut self) {
+        let now = self.clock.now();
+        let dt = PERIOD.as_secs_f64();
+        let hand_tool = self.hand_arm.tool();
+        let tip = hand_tool.translation.vector;
+        let v = self.hand_arm.state().tool_velocity;
+        self.hand_contact = sphere_contact(&self.skin, &self.tissue, tip, FINGERTIP_RADIUS, v);
+        self.hand_arm.contact = self.hand_contact;
+        self.hand_arm.contact_force = self.skin_force();
+        let g = self.gripper_arm.tool().translation.vector;
+        let gv = self.gripper_arm.state().tool_velocity;
+        let gc = sphere_contact(&self.skin, &self.tissue, g, GRIPPER_RADIUS, gv);
+        self.gripper_arm.contact = gc;
+        self.gripper_arm.contact_force = gc.map(|c| c.force(&gv)).unwrap_or_else(Vec3::zeros);
+        // Noise is drawn every step whatever happens, so faults do not shift the stream.
+        let noise = Wrench {
+            force: Vec3::from_fn(|_, _| self.force_noise.sample(&mut self.rng)),
+            torque: Vec3::from_fn(|_, _| self.torque_noise.sample(&mut self.rng)),
+        };
+        let (dropout, spike) = self.fault_active(now.as_secs_f64());
+        let sensor = hand_tool * along_z(-SENSOR_BEHIND_TIP);
+        if !dropout {
+            let point = self.hand_contact.map(|c| c.point).unwrap_or(tip);
+            let force = self.skin_force() + Vec3::new(0.0, 0.0, -spike);
+            self.ft.measure(now, sensor, force, point, noise);
+        }
+        self.ft.now = now;
+        self.hand.step(dt, hand_tool);
+        self.wrist.pose = wrist_camera(&hand_tool);
+        self.wrist.fingertip = Some((tip, FINGERTIP_RADIUS));
+        self.wrist.now = now;
+        self.scene.fingertip = Some((tip, FINGERTIP_RADIUS));
+        self.scene.now = now;
+    }
+}
+
+/// The wrist camera: 6 cm behind and 4 cm beside the fingertip, looking along the tool z.
+fn wrist_camera(tool: &Pose) -> Pose {
+    tool * Pose::from_parts(
+        Translation3::new(0.0, -0.04, -0.06),
+        UnitQuaternion::from_euler_angles(-0.5, 0.0, 0.0),
+    )
+}
+
+impl Hal for Sim {
+    fn arm(&mut self, id: ArmId) -> Result<&mut dyn Arm, HalError> {
+        Ok(match id {
+            ArmId::Hand => &mut self.hand_arm,
+            ArmId::Gripper => &mut self.gripper_arm,
+        })
+    }
+    fn hand(&mut self) -> Result<&mut dyn Hand, HalError> {
+        Ok(&mut self.hand)
+    }
+    fn force_torque(&mut self) -> Result<&mut dyn ForceTorque, HalError> {
+        Ok(&mut self.ft)
+    }
+    fn camera(&mut self, id: CameraId) -> Result<&mut dyn Camera, HalError> {
+        Ok(match id {
+            CameraId::Wrist => &mut self.wrist,
+            CameraId::Scene => &mut self.scene,
+        })
+    }
+    fn scanner(&mut self) -> Result<&mut dyn SurfaceScanner, HalError> {
+        Ok(&mut self.scanner)
+    }
+    fn clock(&self) -> &dyn Clock {
+        &self.clock
+    }
+    fn control_period(&self) -> Duration {
+        PERIOD
+    }
+    fn control_step(&mut self) -> Result<(), HalError> {
+        self.clock.advance(PERIOD);
+        let now = self.clock.now();
+        let dt = PERIOD.as_secs_f64();
+        self.hand_arm.step(now, dt);
+        self.gripper_arm.step(now, dt);
+        self.sense();
+        Ok(())
+    }
+}

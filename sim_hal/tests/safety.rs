@@ -1,0 +1,172 @@
+//! The safety envelope around the simulator: force breaches and stale sensor data stop
+//! every arm in the control step where they are detected, and commands stay stopped.
+
+mod common;
+
+use std::time::Duration;
+
+use common::*;
+use hal::safety::{Safe, SafetyConfig, SafetyEventKind};
+use hal::{ArmId, ControlMode, Hal, Motion, StopReason, Vec3};
+use sim_hal::{Fault, Scenario, Sim, Site};
+
+fn safe(scenario: Scenario, limit: f64) -> Safe<Sim> {
+    let sim = Sim::new(scenario).unwrap();
+    let mut cfg = SafetyConfig::for_region(sim.anatomy().region);
+    cfg.force_limit = limit;
+    Safe::new(sim, cfg)
+}
+
+fn above_wound(h: &mut Safe<Sim>) -> Vec3 {
+    let wound = h.inner().anatomy().wound;
+    move_to(
+        h,
+        ArmId::Hand,
+        down_at(wound + Vec3::new(0.0, 0.0, 0.03)),
+        1.5,
+        ControlMode::Position,
+    );
+    run_until_settled(h, ArmId::Hand, 3.0);
+    wound
+}
+
+#[test]
+fn a_push_beyond_the_limit_stops_all_arms_in_the_same_control_step() {
+    let mut h = safe(Scenario::new(Site::LowerLeg, 11), 8.0);
+    let wound = above_wound(&mut h);
+    // Position control 3 cm into the skin: the tissue would reach ≈ 19 N.
+    move_to(
+        &mut h,
+        ArmId::Hand,
+        down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
+        2.0,
+        ControlMode::Position,
+    );
+    let mut breach_step = None;
+    for i in 0..3000 {
+        h.control_step().unwrap();
+        let measured = h.force_torque().unwrap().wrench().value.force.norm();
+        if measured > 8.0 && breach_step.is_none() {
+            breach_step = Some(i);
+            // Detected after this very step: both arms are already commanded to stop.
+            for id in [ArmId::Hand, ArmId::Gripper] {
+                let m = h.arm(id).unwrap().state().motion;
+                assert!(
+                    matches!(m, Motion::Stopped(StopReason::Safety(_))),
+                    "{id:?}: {m:?}"
+                );
+            }
+        }
+    }
+    assert!(breach_step.is_some(), "the push must exceed the limit");
+    let fault = h.safety_fault().expect("fault active");
+    assert!(fault.contains("above the 8.0 N limit"), "{fault}");
+    assert!(
+        matches!(h.events()[0].kind, SafetyEventKind::ForceLimit { limit, .. } if limit == 8.0)
+    );
+    assert!(
+        h.inner().skin_force().norm() < 8.0,
+        "yielding lets the skin push the finger out"
+    );
+}
+
+#[test]
+fn motion_commanded_during_a_fault_never_runs() {
+    let mut h = safe(Scenario::new(Site::LowerLeg, 12), 8.0);
+    let wound = above_wound(&mut h);
+    move_to(
+        &mut h,
+        ArmId::Hand,
+        down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
+        2.0,
+        ControlMode::Position,
+    );
+    while h.safety_fault().is_none() {
+        h.control_step().unwrap();
+    }
+    let before = tool(&mut h, ArmId::Hand);
+    move_to(
+        &mut h,
+        ArmId::Hand,
+        down_at(before.translation.vector + Vec3::new(0.1, 0.0, 0.1)),
+        0.5,
+        ControlMode::Position,
+    );
+    for _ in 0..200 {
+        h.control_step().unwrap();
+    }
+    let after = tool(&mut h, ArmId::Hand);
+    let moved = after.translation.vector - before.translation.vector;
+    // The skin pushes the yielding finger out along its normal (mostly +z, ≈ 1 cm); the
+    // command's 10 cm along x never runs.
+    assert!(
+        moved.x.abs() < 0.002,
+        "moved {:.1} mm along x",
+        moved.x * 1e3
+    );
+    assert!(matches!(
+        h.arm(ArmId::Hand).unwrap().state().motion,
+        Motion::Stopped(StopReason::Safety(_))
+    ));
+    h.clear_fault();
+    move_to(
+        &mut h,
+        ArmId::Hand,
+        down_at(wound + Vec3::new(0.0, 0.0, 0.05)),
+        0.5,
+        ControlMode::Position,
+    );
+    run_until_settled(&mut h, ArmId::Hand, 2.0);
+    assert_eq!(
+        h.arm(ArmId::Hand).unwrap().state().motion,
+        Motion::Done,
+        "cleared: motion allowed again"
+    );
+}
+
+#[test]
+fn stale_force_data_stops_motion_within_its_deadline() {
+    let mut scenario = Scenario::new(Site::LowerLeg, 13);
+    scenario.faults.push(Fault::FtDropout {
+        from_s: 0.5,
+        until_s: 10.0,
+    });
+    let mut h = safe(scenario, 20.0);
+    move_to(
+        &mut h,
+        ArmId::Hand,
+        down_at(Vec3::new(0.4, -0.1, 0.3)),
+        2.0,
+        ControlMode::Position,
+    );
+    let mut stopped_at = None;
+    for _ in 0..1000 {
+        h.control_step().unwrap();
+        if h.safety_fault().is_some() {
+            stopped_at = Some(h.clock().now());
+            break;
+        }
+    }
+    let t = stopped_at.expect("stale data must stop motion");
+    // Last sample at 0.499 s; stale once older than 5 ms: detected at 0.505 s.
+    assert!(
+        t >= Duration::from_millis(504) && t <= Duration::from_millis(506),
+        "{t:?}"
+    );
+    assert!(h.safety_fault().unwrap().contains("old (deadline 5.0 ms)"));
+    assert!(matches!(
+        h.arm(ArmId::Hand).unwrap().state().motion,
+        Motion::Stopped(StopReason::Safety(_))
+    ));
+}
+
+#[test]
+fn limits_are_capped_by_the_body_region() {
+    let mut h = safe(Scenario::new(Site::LowerLeg, 14), 500.0);
+    assert_eq!(h.config().force_limit, 130.0, "ISO/TS 15066 lower leg");
+    assert_eq!(h.set_force_limit(200.0).unwrap(), 130.0);
+    assert_eq!(h.set_force_limit(5.0).unwrap(), 5.0);
+    assert!(h.set_force_limit(f64::NAN).is_err());
+    let hip = safe(Scenario::new(Site::Hip, 1), 500.0);
+    assert_eq!(hip.config().force_limit, 180.0, "ISO/TS 15066 pelvis");
+}

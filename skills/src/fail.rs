@@ -1,0 +1,73 @@
+//! Failure reasons shared by the skills, and port checks used at build and at run time.
+
+use bt_core::{BuildError, Failure, PortBindings, PortValue};
+use hal::{HalError, Vec3};
+
+/// A device call that failed, as a node failure (`hal`, with the HAL's text).
+pub(crate) fn hal(e: HalError) -> Failure {
+    Failure::new("hal", e.to_string())
+}
+
+/// A port value that cannot be used (`port`, naming the port).
+pub(crate) fn port(name: &str, why: impl std::fmt::Display) -> Failure {
+    Failure::new("port", format!("port '{name}': {why}"))
+}
+
+/// Check a port's value with `check` when the tree file gives it as a literal, so that a
+/// bad literal is an error at load time with the file's location instead of a failure
+/// in the middle of a procedure. A port bound to a blackboard key is checked when read.
+pub(crate) fn check_literal<T, U>(
+    p: &PortBindings<'_>,
+    name: &str,
+    check: impl Fn(&T) -> Result<U, String>,
+) -> Result<(), BuildError>
+where
+    T: PortValue,
+{
+    // `literal` refuses ports bound to keys; those are checked by the node when it reads
+    // them, so that refusal is not an error here.
+    if let Ok(Some(v)) = p.literal::<T>(name) {
+        check(&v).map_err(|why| BuildError(format!("port '{name}': {why}")))?;
+    }
+    Ok(())
+}
+
+/// A point or direction written as exactly three finite numbers.
+pub(crate) fn vec3(v: &[f64]) -> Result<Vec3, String> {
+    match v {
+        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok(Vec3::new(*x, *y, *z)),
+        [_, _, _] => Err(format!("{v:?} has a number that is not finite")),
+        _ => Err(format!("needs exactly 3 numbers, got {} ({v:?})", v.len())),
+    }
+}
+
+/// A force threshold or limit: finite and above zero, N.
+pub(crate) fn positive_force(v: &f64) -> Result<f64, String> {
+    if v.is_finite() && *v > 0.0 {
+        Ok(*v)
+    } else {
+        Err(format!("must be a force above 0 N, got {v}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vec3_needs_three_finite_numbers() {
+        assert_eq!(vec3(&[1.0, 2.0, 3.0]), Ok(Vec3::new(1.0, 2.0, 3.0)));
+        assert!(
+            vec3(&[1.0, 2.0])
+                .unwrap_err()
+                .contains("exactly 3 numbers, got 2")
+        );
+        assert!(
+            vec3(&[1.0, f64::NAN, 3.0])
+                .unwrap_err()
+                .contains("not finite")
+        );
+        assert!(positive_force(&0.0).is_err() && positive_force(&f64::INFINITY).is_err());
+        assert_eq!(positive_force(&2.5), Ok(2.5));
+    }
+}

@@ -1,0 +1,47 @@
+//! `skills`: the behaviour-tree nodes that make a robot do the work.
+//!
+//! Every node is written against the [`hal`] traits only, never against a backend: the
+//! same tree runs in the simulator and on the robot. The world a tree is ticked with is a
+//! [`Robot`], and [`register`] adds every skill to a [`bt_core::Registry`].
+//!
+//! Failure codes shared by all skills: `hal` (a device call failed; the text is the HAL
+//! error), `port` (a port value a tree gave cannot be used; the text names the port),
+//! `safety` (the safety envelope stopped or refuses motion). Each node documents its own.
+
+pub mod motion;
+pub mod sensing;
+
+mod fail;
+#[cfg(test)]
+mod fake;
+
+use bt_core::{Registry, RegistryError};
+
+/// The world of trees that use skills: the robot's HAL, whatever backend is behind it.
+pub type Robot = Box<dyn hal::Hal>;
+
+/// Register every skill (MoveTo, ForceBelow, ScanWound) into a registry.
+pub fn register(registry: &mut Registry<Robot>) -> Result<(), RegistryError> {
+    motion::move_to::register(registry)?;
+    sensing::force_below::register(registry)?;
+    sensing::scan_wound::register(registry)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_skill_registers_once_next_to_the_builtins() {
+        let mut r = Registry::<Robot>::with_builtins();
+        assert_eq!(register(&mut r), Ok(()));
+        for name in ["MoveTo", "ForceBelow", "ScanWound"] {
+            assert!(r.get(name).is_some(), "{name}");
+        }
+        assert!(
+            matches!(register(&mut r), Err(RegistryError::Duplicate(_))),
+            "a second registration is refused"
+        );
+    }
+}

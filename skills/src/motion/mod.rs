@@ -1,0 +1,3 @@
+//! Skills that move an arm.
+
+pub mod move_to;

@@ -1,0 +1,688 @@
+//! MoveTo: move an arm's tool in a straight line to a point, or until it touches something.
+//!
+//! The node commands the whole motion once, in `on_start`, and then only polls the arm's
+//! progress: the control loop runs in the backend, never in the tree.
+//!
+//! Failure codes: `port` (a port value is unusable), `hal` (a device call failed),
+//! `safety` (a safety fault is active at the start, or the envelope stopped the motion),
+//! `unreachable` (the arm cannot reach the target), `no_contact` (a guarded move reached
+//! the target without feeling the contact force), `stopped` (another command stopped or
+//! replaced the motion), `trajectory` (the straight line could not be built).
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+use std::time::Duration;
+
+use bt_core::{
+    BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, Output, PortBindings,
+    PortSpec, PortType, Registry, RegistryError, Status, Value,
+};
+use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, StopReason, Vec3};
+use nalgebra::{Translation3, UnitQuaternion};
+
+use crate::Robot;
+use crate::fail::{self, check_literal, positive_force, vec3};
+
+/// Node type name in tree files.
+pub const NAME: &str = "MoveTo";
+
+/// Default tool speed along the line, m/s: slow enough to be harmless near a patient.
+pub const DEFAULT_SPEED: f64 = 0.05;
+/// Fastest speed a tree may ask for, m/s (Franka allows 1.7 m/s; nothing near skin needs
+/// more than this).
+pub const MAX_SPEED: f64 = 0.5;
+/// Orientation changes are paced at this angular speed, rad/s, so that a move that
+/// mostly turns the tool does not become a 0.1 s spin.
+pub const ANGULAR_SPEED: f64 = 0.5;
+/// Shortest trajectory, s: even a tiny correction gets a smooth start and stop.
+pub const MIN_DURATION: Duration = Duration::from_millis(100);
+/// Waypoint spacing of the trajectory (ten control periods of the 1 kHz loop).
+pub const SAMPLE: Duration = Duration::from_millis(10);
+/// Impedance mode stiffness: 500 N/m translational (x, y, z), 50 N·m/rad rotational.
+/// Soft enough that a 5 mm error against skin costs 2.5 N, stiff enough to track a
+/// 5 cm/s line within a few millimetres.
+pub const IMPEDANCE_STIFFNESS: [f64; 6] = [500.0, 500.0, 500.0, 50.0, 50.0, 50.0];
+
+/// Impedance mode damping: critical damping D = 2·√(K·m) for a unit apparent mass
+/// (1 kg, 1 kg·m²), i.e. ≈ 44.7 N·s/m translational and ≈ 14.1 N·m·s/rad rotational.
+pub fn impedance_damping() -> [f64; 6] {
+    IMPEDANCE_STIFFNESS.map(|k| 2.0 * k.sqrt())
+}
+
+/// The impedance control mode MoveTo uses for `mode: "impedance"`.
+pub fn impedance_mode() -> ControlMode {
+    ControlMode::Impedance {
+        stiffness: IMPEDANCE_STIFFNESS,
+        damping: impedance_damping(),
+        residual: None,
+    }
+}
+
+/// How the arm tracks the line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mode {
+    Position,
+    Impedance,
+}
+
+fn arm_id(s: &Arc<str>) -> Result<ArmId, String> {
+    match &**s {
+        "hand" => Ok(ArmId::Hand),
+        "gripper" => Ok(ArmId::Gripper),
+        other => Err(format!(
+            "unknown arm {other:?}: use \"hand\" or \"gripper\""
+        )),
+    }
+}
+
+fn arm_name(id: ArmId) -> &'static str {
+    match id {
+        ArmId::Hand => "hand",
+        ArmId::Gripper => "gripper",
+    }
+}
+
+fn mode(s: &Arc<str>) -> Result<Mode, String> {
+    match &**s {
+        "position" => Ok(Mode::Position),
+        "impedance" => Ok(Mode::Impedance),
+        other => Err(format!(
+            "unknown mode {other:?}: use \"position\" or \"impedance\""
+        )),
+    }
+}
+
+fn speed(v: &f64) -> Result<f64, String> {
+    if v.is_finite() && *v > 0.0 && *v <= MAX_SPEED {
+        Ok(*v)
+    } else {
+        Err(format!("speed must be in (0, {MAX_SPEED}] m/s, got {v}"))
+    }
+}
+
+fn point(v: &Arc<[f64]>) -> Result<Vec3, String> {
+    vec3(v)
+}
+
+/// Everything a move needs, read and checked from the ports.
+#[derive(Clone, Copy, Debug)]
+struct Goal {
+    arm: ArmId,
+    target: Pose,
+    speed: f64,
+    mode: Mode,
+    until_force: Option<f64>,
+    force_limit: Option<f64>,
+}
+
+struct MoveTo {
+    arm: Input<Arc<str>>,
+    position: Input<Arc<[f64]>>,
+    rpy: Input<Arc<[f64]>>,
+    speed: Input<f64>,
+    mode: Input<Arc<str>>,
+    until_force: Input<f64>,
+    force_limit: Input<f64>,
+    reached: Output<Arc<[f64]>>,
+    /// The move in progress: set when commanded, cleared when it ends or is halted.
+    active: Option<Goal>,
+}
+
+/// Read a port and check its value, failing with a reason that names the port.
+fn read<T, U>(
+    cx: &Ctx<'_, Robot>,
+    port: &Input<T>,
+    check: impl Fn(&T) -> Result<U, String>,
+) -> Result<U, Failure>
+where
+    T: bt_core::PortValue + Clone,
+{
+    let v = cx.get(port)?;
+    check(&v).map_err(|why| fail::port(port.name(), why))
+}
+
+fn read_opt<T, U>(
+    cx: &Ctx<'_, Robot>,
+    port: &Input<T>,
+    check: impl Fn(&T) -> Result<U, String>,
+) -> Result<Option<U>, Failure>
+where
+    T: bt_core::PortValue + Clone,
+{
+    match cx.try_get(port)? {
+        Some(v) => check(&v)
+            .map(Some)
+            .map_err(|why| fail::port(port.name(), why)),
+        None => Ok(None),
+    }
+}
+
+impl MoveTo {
+    fn goal(&self, cx: &Ctx<'_, Robot>) -> Result<Goal, Failure> {
+        let position = read(cx, &self.position, point)?;
+        let rpy = read(cx, &self.rpy, point)?;
+        let rotation = UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z);
+        Ok(Goal {
+            arm: read(cx, &self.arm, arm_id)?,
+            target: Pose::from_parts(Translation3::from(position), rotation),
+            speed: read(cx, &self.speed, speed)?,
+            mode: read(cx, &self.mode, mode)?,
+            until_force: read_opt(cx, &self.until_force, positive_force)?,
+            force_limit: read_opt(cx, &self.force_limit, positive_force)?,
+        })
+    }
+
+    /// The command that carries out `goal` from the tool pose `from`.
+    fn command(goal: &Goal, from: &Pose) -> Result<ArmCommand, Failure> {
+        let line = goal.target.translation.vector - from.translation.vector;
+        let distance = line.norm();
+        if let Some(threshold) = goal.until_force {
+            // A guarded move keeps the tool's orientation: it is a probe along a line.
+            let direction = line.try_normalize(1e-6).ok_or_else(|| {
+                fail::port(
+                    "position",
+                    "the target is where the tool already is, so a guarded move has no direction",
+                )
+            })?;
+            return Ok(ArmCommand::GuardedMove {
+                direction,
+                speed: goal.speed,
+                force_threshold: threshold,
+                max_distance: distance,
+            });
+        }
+        let angle = from.rotation.angle_to(&goal.target.rotation);
+        let seconds = (distance / goal.speed).max(angle / ANGULAR_SPEED);
+        // A whole number of samples, so that the waypoints fall every SAMPLE exactly.
+        let samples = (seconds / SAMPLE.as_secs_f64()).ceil().max(1.0) as u32;
+        let duration = (SAMPLE * samples).max(MIN_DURATION);
+        let trajectory = CartesianTrajectory::straight(*from, goal.target, duration, SAMPLE)
+            .map_err(|e| Failure::new("trajectory", e.to_string()))?;
+        let mode = match goal.mode {
+            Mode::Position => ControlMode::Position,
+            Mode::Impedance => impedance_mode(),
+        };
+        Ok(ArmCommand::Follow { trajectory, mode })
+    }
+}
+
+impl Leaf<Robot> for MoveTo {
+    fn on_start(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
+        self.active = None;
+        let goal = self.goal(cx)?;
+        // Checked before anything is commanded: a motion started under a fault would be
+        // stopped at once, and the reason would be less clear than this one.
+        if let Some(why) = cx.world.safety_fault() {
+            return Err(Failure::new(
+                "safety",
+                format!("safety fault active, motion refused: {why}"),
+            ));
+        }
+        if let Some(asked) = goal.force_limit {
+            let limit = cx.world.set_force_limit(asked).map_err(fail::hal)?;
+            if limit < asked {
+                cx.log(&format!(
+                    "force limit {limit:.1} N (asked {asked:.1} N, capped by the body region)"
+                ));
+            } else {
+                cx.log(&format!("force limit {limit:.1} N"));
+            }
+        }
+        let arm = cx.world.arm(goal.arm).map_err(fail::hal)?;
+        let from = arm.state().tool;
+        let command = Self::command(&goal, &from)?;
+        arm.command(command).map_err(fail::hal)?;
+        self.active = Some(goal);
+        Ok(Status::Running)
+    }
+
+    fn on_running(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
+        let Some(goal) = self.active else {
+            return Err(Failure::new("stopped", "no move in progress"));
+        };
+        let state = cx.world.arm(goal.arm).map_err(fail::hal)?.state();
+        let ended = match state.motion {
+            Motion::Moving { .. } => match cx.world.safety_fault() {
+                // The envelope stops every arm in the step it trips; a backend that still
+                // reports motion must not let the tree believe the move goes on.
+                Some(why) => Err(Failure::new("safety", why)),
+                None => return Ok(Status::Running),
+            },
+            Motion::Done => {
+                let p = state.tool.translation.vector;
+                cx.set(&self.reached, Arc::from([p.x, p.y, p.z].as_slice()))?;
+                Ok(Status::Success)
+            }
+            Motion::NoContact => Err(Failure::new(
+                "no_contact",
+                format!(
+                    "reached the target without a contact force of {:.1} N",
+                    goal.until_force.unwrap_or_default()
+                ),
+            )),
+            Motion::Stopped(StopReason::Safety(why)) => Err(Failure::new("safety", why)),
+            Motion::Stopped(StopReason::Unreachable(why)) => Err(Failure::new("unreachable", why)),
+            Motion::Stopped(StopReason::Commanded) => Err(Failure::new(
+                "stopped",
+                format!("the {} arm was commanded to stop", arm_name(goal.arm)),
+            )),
+            Motion::Idle => Err(Failure::new(
+                "stopped",
+                format!(
+                    "the {} arm went idle before the move ended: another command replaced it",
+                    arm_name(goal.arm)
+                ),
+            )),
+        };
+        self.active = None;
+        ended
+    }
+
+    fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
+        let Some(goal) = self.active.take() else {
+            return;
+        };
+        // Hold, not Stop: the arm keeps the pose where the halt found it, and the next
+        // node starts from a still arm instead of one reporting a stopped motion.
+        let held = cx
+            .world
+            .arm(goal.arm)
+            .and_then(|arm| arm.command(ArmCommand::Hold));
+        if let Err(e) = held {
+            cx.log(&format!(
+                "halted, but the {} arm refused to hold: {e}",
+                arm_name(goal.arm)
+            ));
+        }
+    }
+}
+
+fn build(p: &PortBindings<'_>) -> Result<MoveTo, BuildError> {
+    check_literal(p, "arm", arm_id)?;
+    check_literal(p, "position", point)?;
+    check_literal(p, "rpy", point)?;
+    check_literal(p, "speed", speed)?;
+    check_literal(p, "mode", mode)?;
+    check_literal(p, "until_force", positive_force)?;
+    check_literal(p, "force_limit", positive_force)?;
+    Ok(MoveTo {
+        arm: p.input("arm")?,
+        position: p.input("position")?,
+        rpy: p.input("rpy")?,
+        speed: p.input("speed")?,
+        mode: p.input("mode")?,
+        until_force: p.input("until_force")?,
+        force_limit: p.input("force_limit")?,
+        reached: p.output("reached")?,
+        active: None,
+    })
+}
+
+/// The MoveTo manifest: ports, defaults and docs as `redress nodes` shows them.
+pub fn manifest() -> NodeManifest {
+    let down = Value::FloatList(Arc::from([PI, 0.0, 0.0].as_slice()));
+    NodeManifest::action(
+        NAME,
+        "Moves an arm's tool in a straight line to `position` (world frame, m) with \
+         orientation `rpy`, taking distance / speed (at least 0.1 s, and at least 2 s per \
+         rad of turn). With `until_force` it is a guarded move along the same line that \
+         keeps the tool's orientation and succeeds on contact. Position mode tracks \
+         stiffly; impedance mode uses K = 500 N/m and 50 N·m/rad, critically damped for a \
+         unit mass (D = 2·√K: 44.7 N·s/m, 14.1 N·m·s/rad). Fails with the reason when the safety envelope stops the arm \
+         (`safety`), the target is out of reach (`unreachable`), no contact is felt \
+         (`no_contact`) or the motion is stopped (`stopped`). A halt holds the arm where \
+         it is.",
+    )
+    .asynchronous()
+    .port(
+        PortSpec::input("arm", PortType::Str, "Which arm: \"hand\" or \"gripper\".")
+            .default("hand"),
+    )
+    .port(
+        PortSpec::input(
+            "position",
+            PortType::FloatList,
+            "Target tool position [x, y, z], world frame, m.",
+        )
+        .required(),
+    )
+    .port(
+        PortSpec::input(
+            "rpy",
+            PortType::FloatList,
+            "Target orientation [roll, pitch, yaw], rad; the default points the tool down.",
+        )
+        .default(down),
+    )
+    .port(
+        PortSpec::input("speed", PortType::Float, "Tool speed, m/s, in (0, 0.5].")
+            .default(DEFAULT_SPEED),
+    )
+    .port(
+        PortSpec::input(
+            "mode",
+            PortType::Str,
+            "\"position\" (stiff) or \"impedance\" (compliant).",
+        )
+        .default("position"),
+    )
+    .port(PortSpec::input(
+        "until_force",
+        PortType::Float,
+        "Contact force that ends a guarded move, N (unset: a plain move).",
+    ))
+    .port(PortSpec::input(
+        "force_limit",
+        PortType::Float,
+        "Envelope force limit to set before moving (stays set), N; capped by the body region.",
+    ))
+    .port(PortSpec::output(
+        "reached",
+        PortType::FloatList,
+        "Tool position [x, y, z] when the move ended, m.",
+    ))
+}
+
+/// Register MoveTo.
+pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
+    r.register(manifest(), build)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fake::{Fake, one_node, tree};
+    use bt_core::TransitionLog;
+
+    const TARGET: &str = r#""position": [0.5, 0.1, 0.3]"#;
+
+    fn move_to(ports: &str) -> String {
+        one_node(&format!(
+            "Action(\"MoveTo\", {{ {ports}, \"reached\": \"{{reached}}\" }})"
+        ))
+    }
+
+    #[test]
+    fn a_plain_move_follows_a_straight_line_and_reports_where_it_ended() {
+        let (fake, mut robot) = Fake::robot();
+        let start = fake.tool();
+        let mut t = tree(&move_to(TARGET));
+        fake.script(&[Motion::Moving { progress: 0.5 }, Motion::Done]);
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        let (id, cmd) = fake.last_command().expect("a command");
+        assert_eq!(id, ArmId::Hand);
+        let ArmCommand::Follow { trajectory, mode } = cmd else {
+            panic!("{cmd:?}")
+        };
+        assert_eq!(mode, ControlMode::Position);
+        let w = trajectory.waypoints();
+        let end = w.last().expect("waypoints").pose;
+        assert!((end.translation.vector - Vec3::new(0.5, 0.1, 0.3)).norm() < 1e-12);
+        assert!(
+            end.rotation
+                .angle_to(&UnitQuaternion::from_euler_angles(PI, 0.0, 0.0))
+                < 1e-12,
+            "the default points the tool down"
+        );
+        assert!((w[0].pose.translation.vector - start.translation.vector).norm() < 1e-12);
+        let distance = (Vec3::new(0.5, 0.1, 0.3) - start.translation.vector).norm();
+        let expected = (distance / DEFAULT_SPEED).max(MIN_DURATION.as_secs_f64());
+        let duration = trajectory.duration().as_secs_f64();
+        assert!(
+            duration >= expected && duration < expected + 0.01,
+            "{duration}"
+        );
+        for pair in w.windows(2) {
+            let dt = (pair[1].time - pair[0].time).as_secs_f64();
+            assert!((dt - 0.01).abs() < 1e-6, "sampled every 10 ms: {dt}");
+        }
+        robot.control_step().unwrap();
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        robot.control_step().unwrap();
+        assert_eq!(t.tick(&mut robot), Status::Success);
+        let reached: Vec<f64> = t.blackboard().get("reached").unwrap();
+        assert_eq!(reached, vec![0.5, 0.1, 0.3]);
+    }
+
+    #[test]
+    fn impedance_mode_uses_the_documented_gains_and_speed_sets_the_duration() {
+        let (fake, mut robot) = Fake::robot();
+        let text = move_to(
+            r#""position": [0.2, 0.0, 0.5], "mode": "impedance", "speed": 0.1, "arm": "gripper""#,
+        );
+        let mut t = tree(&text);
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        let (id, cmd) = fake.last_command().unwrap();
+        assert_eq!(id, ArmId::Gripper);
+        let ArmCommand::Follow { trajectory, mode } = cmd else {
+            panic!()
+        };
+        let ControlMode::Impedance {
+            stiffness, damping, ..
+        } = mode
+        else {
+            panic!("{mode:?}")
+        };
+        assert_eq!(stiffness, [500.0, 500.0, 500.0, 50.0, 50.0, 50.0]);
+        assert!((damping[0] - 2.0 * 500f64.sqrt()).abs() < 1e-12);
+        assert!((damping[5] - 2.0 * 50f64.sqrt()).abs() < 1e-12);
+        let d = (Vec3::new(0.2, 0.0, 0.5) - fake.tool().translation.vector).norm();
+        let duration = trajectory.duration().as_secs_f64();
+        assert!((duration - d / 0.1).abs() < 0.01, "{duration}");
+    }
+
+    #[test]
+    fn a_guarded_move_probes_along_the_line_and_fails_without_contact() {
+        let (fake, mut robot) = Fake::robot();
+        let start = fake.tool().translation.vector;
+        let target = start - Vec3::new(0.0, 0.0, 0.1);
+        let text = move_to(&format!(
+            r#""position": [{}, {}, {}], "until_force": 2.0, "speed": 0.02"#,
+            target.x, target.y, target.z
+        ));
+        let mut t = tree(&text);
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        let (_, cmd) = fake.last_command().unwrap();
+        let ArmCommand::GuardedMove {
+            direction,
+            speed,
+            force_threshold,
+            max_distance,
+        } = cmd
+        else {
+            panic!("{cmd:?}")
+        };
+        assert!((direction - Vec3::new(0.0, 0.0, -1.0)).norm() < 1e-9);
+        assert_eq!((speed, force_threshold), (0.02, 2.0));
+        assert!((max_distance - 0.1).abs() < 1e-9);
+        fake.script(&[Motion::NoContact]);
+        robot.control_step().unwrap();
+        assert_eq!(t.tick(&mut robot), Status::Failure);
+        let f = t.failure().unwrap();
+        assert_eq!(f.reason.code, "no_contact");
+        assert!(f.reason.message.contains("2.0 N"), "{}", f.reason);
+    }
+
+    #[test]
+    fn a_guarded_move_that_touches_succeeds_where_it_touched() {
+        let (fake, mut robot) = Fake::robot();
+        let start = fake.tool().translation.vector;
+        let text = move_to(&format!(
+            r#""position": [{}, {}, {}], "until_force": 2.0"#,
+            start.x,
+            start.y,
+            start.z - 0.1
+        ));
+        let mut t = tree(&text);
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        fake.script(&[Motion::Done]);
+        robot.control_step().unwrap();
+        assert_eq!(t.tick(&mut robot), Status::Success);
+        let reached: Vec<f64> = t.blackboard().get("reached").unwrap();
+        assert!((reached[2] - (start.z - 0.05)).abs() < 1e-9, "{reached:?}");
+    }
+
+    #[test]
+    fn a_safety_stop_fails_with_the_envelopes_reason() {
+        let (fake, mut robot) = Fake::robot();
+        let mut t = tree(&move_to(TARGET));
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        let why = "contact force 15.3 N above the 15.0 N limit";
+        fake.script(&[Motion::Stopped(StopReason::Safety(why.into()))]);
+        robot.control_step().unwrap();
+        assert_eq!(t.tick(&mut robot), Status::Failure);
+        let f = t.failure().unwrap();
+        assert_eq!((&*f.reason.code, &*f.reason.message), ("safety", why));
+        assert_eq!(f.path, "m/MoveTo");
+    }
+
+    #[test]
+    fn an_active_fault_refuses_the_move_before_commanding_anything() {
+        let (fake, mut robot) = Fake::robot();
+        fake.set_fault(Some("force data 6.0 ms old"));
+        let mut t = tree(&move_to(TARGET));
+        assert_eq!(t.tick(&mut robot), Status::Failure);
+        let f = t.failure().unwrap();
+        assert_eq!(f.reason.code, "safety");
+        assert!(f.reason.message.contains("6.0 ms old"), "{}", f.reason);
+        assert!(fake.last_command().is_none());
+    }
+
+    #[test]
+    fn unreachable_and_stopped_motions_fail_with_their_codes() {
+        for (motion, code) in [
+            (
+                Motion::Stopped(StopReason::Unreachable("joint 4 at its limit".into())),
+                "unreachable",
+            ),
+            (Motion::Stopped(StopReason::Commanded), "stopped"),
+            (Motion::Idle, "stopped"),
+        ] {
+            let (fake, mut robot) = Fake::robot();
+            let mut t = tree(&move_to(TARGET));
+            assert_eq!(t.tick(&mut robot), Status::Running);
+            fake.script(std::slice::from_ref(&motion));
+            robot.control_step().unwrap();
+            assert_eq!(t.tick(&mut robot), Status::Failure, "{motion:?}");
+            assert_eq!(t.failure().unwrap().reason.code, code, "{motion:?}");
+        }
+        let (fake, mut robot) = Fake::robot();
+        let mut t = tree(&move_to(TARGET));
+        t.tick(&mut robot);
+        fake.script(&[Motion::Stopped(StopReason::Unreachable(
+            "joint 4 at its limit".into(),
+        ))]);
+        robot.control_step().unwrap();
+        t.tick(&mut robot);
+        assert!(
+            t.failure()
+                .unwrap()
+                .reason
+                .message
+                .contains("joint 4 at its limit")
+        );
+    }
+
+    #[test]
+    fn halting_a_move_holds_the_arm_where_it_is() {
+        let (fake, mut robot) = Fake::robot();
+        let mut t = tree(&move_to(TARGET));
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        t.halt(&mut robot);
+        assert_eq!(fake.last_command(), Some((ArmId::Hand, ArmCommand::Hold)));
+        assert_eq!(fake.commands().len(), 2, "one Follow, one Hold");
+        t.halt(&mut robot);
+        assert_eq!(fake.commands().len(), 2, "an idle node commands nothing");
+    }
+
+    #[test]
+    fn a_force_limit_is_set_before_moving_and_logged_with_its_capped_value() {
+        let (fake, mut robot) = Fake::robot();
+        fake.set_region_max(12.0);
+        let mut t = tree(&move_to(&format!(r#"{TARGET}, "force_limit": 15.0"#)));
+        let log = TransitionLog::new();
+        t.add_observer(Box::new(log.clone()));
+        assert_eq!(t.tick(&mut robot), Status::Running);
+        assert_eq!(fake.force_limit(), Some(12.0));
+        let logs = log.logs();
+        assert!(
+            logs.iter()
+                .any(|(_, _, m)| m.contains("force limit 12.0 N (asked 15.0 N")),
+            "{logs:?}"
+        );
+    }
+
+    #[test]
+    fn hal_errors_fail_with_code_hal() {
+        let (fake, mut robot) = Fake::robot();
+        fake.set_missing_gripper();
+        let mut t = tree(&move_to(r#""position": [0.5, 0.1, 0.3], "arm": "gripper""#));
+        assert_eq!(t.tick(&mut robot), Status::Failure);
+        let f = t.failure().unwrap();
+        assert_eq!(f.reason.code, "hal");
+        assert!(f.reason.message.contains("gripper"), "{}", f.reason);
+    }
+
+    #[test]
+    fn bad_literal_ports_are_load_errors_naming_the_port() {
+        for (ports, needle) in [
+            (
+                r#""position": [0.5, 0.1, 0.3], "arm": "elbow""#,
+                "port 'arm'",
+            ),
+            (
+                r#""position": [0.5, 0.1]"#,
+                "port 'position': needs exactly 3 numbers, got 2",
+            ),
+            (r#""position": [0.5, 0.1, 0.3], "rpy": [0.0]"#, "port 'rpy'"),
+            (
+                r#""position": [0.5, 0.1, 0.3], "speed": 0.9"#,
+                "port 'speed'",
+            ),
+            (r#""position": [0.5, 0.1, 0.3], "speed": 0"#, "port 'speed'"),
+            (
+                r#""position": [0.5, 0.1, 0.3], "mode": "stiff""#,
+                "port 'mode'",
+            ),
+            (
+                r#""position": [0.5, 0.1, 0.3], "until_force": -1.0"#,
+                "port 'until_force'",
+            ),
+        ] {
+            let text = move_to(ports);
+            let err = match bt_core::load_str(&crate::fake::registry(), "t.ron", &text) {
+                Ok(_) => panic!("{ports} loaded"),
+                Err(e) => e.report.render(),
+            };
+            assert!(err.contains(needle), "{ports}: {err}");
+        }
+    }
+
+    #[test]
+    fn bad_values_from_the_blackboard_are_failures_naming_the_port() {
+        let text = r#"TreeFile(main: "m", trees: { "m": Tree(
+            blackboard: { "p": [0.5, 0.1], "arm": "elbow" },
+            root: Sequence([
+                Action("MoveTo", { "position": "{p}" }),
+            ])) })"#;
+        let (fake, mut robot) = Fake::robot();
+        let mut t = tree(text);
+        assert_eq!(t.tick(&mut robot), Status::Failure);
+        let f = t.failure().unwrap();
+        assert_eq!(f.reason.code, "port");
+        assert!(
+            f.reason.message.contains("port 'position'") && f.reason.message.contains("got 2"),
+            "{}",
+            f.reason
+        );
+        assert!(fake.last_command().is_none());
+        let text = r#"TreeFile(main: "m", trees: { "m": Tree(
+            blackboard: { "arm": "elbow" },
+            root: Action("MoveTo", { "position": [0.5, 0.1, 0.3], "arm": "{arm}" })) })"#;
+        let mut t = tree(text);
+        assert_eq!(t.tick(&mut robot), Status::Failure);
+        let f = t.failure().unwrap();
+        assert_eq!(f.reason.code, "port");
+        assert!(f.reason.message.contains("port 'arm'"), "{}", f.reason);
+    }
+}
