@@ -155,11 +155,11 @@ impl Hal for SimRobot {
     }
 }
 
-/// One envelope event in words, e.g. `contact force 15.2 N above the 15.0 N limit`.
+/// One envelope event in words, e.g. `contact force 15.03 N above the 15.00 N limit`.
 pub fn describe(kind: &SafetyEventKind) -> String {
     match kind {
         SafetyEventKind::ForceLimit { force, limit } => {
-            format!("contact force {force:.1} N above the {limit:.1} N limit: motion stopped")
+            format!("contact force {force:.2} N above the {limit:.2} N limit: motion stopped")
         }
         SafetyEventKind::StaleForceData { age, deadline } => format!(
             "force data {:.1} ms old (deadline {:.1} ms): motion stopped",

@@ -153,7 +153,7 @@ fn pressing_into_the_skin_under_position_control_is_stopped_by_the_envelope() {
     assert_eq!(f.path, "press/Sequence/press_in");
     assert_eq!(f.reason.code, "safety", "{}", f.reason);
     assert!(
-        f.reason.message.contains("15.0 N limit"),
+        f.reason.message.contains("above the 15.00 N limit"),
         "the envelope's reason reaches the tree: {}",
         f.reason
     );

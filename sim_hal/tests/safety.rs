@@ -60,7 +60,7 @@ fn a_push_beyond_the_limit_stops_all_arms_in_the_same_control_step() {
     }
     assert!(breach_step.is_some(), "the push must exceed the limit");
     let fault = h.safety_fault().expect("fault active");
-    assert!(fault.contains("above the 8.0 N limit"), "{fault}");
+    assert!(fault.contains("above the 8.00 N limit"), "{fault}");
     assert!(
         matches!(h.events()[0].kind, SafetyEventKind::ForceLimit { limit, .. } if limit == 8.0)
     );

@@ -115,6 +115,11 @@ pub trait Arm: Send {
     fn command(&mut self, cmd: ArmCommand) -> Result<(), HalError>;
     /// Pose of the arm's base, world frame.
     fn base(&self) -> Pose;
+    /// The arm's kinematic chain with its tool offset (base frame to tool), when the
+    /// backend knows it: skills check whole trajectories for reachability with it.
+    fn kinematics(&self) -> Option<crate::kinematics::Chain> {
+        None
+    }
     /// Device health.
     fn health(&self) -> Health;
 }

@@ -153,7 +153,7 @@ impl<H: Hal> Safe<H> {
         }
         let force = w.value.force.norm();
         if !force.is_finite() || force > limit {
-            let msg = format!("contact force {force:.1} N above the {limit:.1} N limit");
+            let msg = format!("contact force {force:.2} N above the {limit:.2} N limit");
             return Some((SafetyEventKind::ForceLimit { force, limit }, msg));
         }
         None

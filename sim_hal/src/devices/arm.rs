@@ -356,6 +356,10 @@ impl Arm for SimArm {
         self.base
     }
 
+    fn kinematics(&self) -> Option<Chain> {
+        Some(self.chain.clone())
+    }
+
     fn health(&self) -> Health {
         Health::Ok
     }

@@ -17,7 +17,10 @@ use bt_core::{
     BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, Output, PortBindings,
     PortSpec, PortType, Registry, RegistryError, Status, Value,
 };
-use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, StopReason, Vec3};
+use hal::kinematics::{IkConfig, check_trajectory};
+use hal::{
+    ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, StopReason, Vec3, Waypoint,
+};
 use nalgebra::{Translation3, UnitQuaternion};
 
 use crate::Robot;
@@ -229,8 +232,33 @@ impl Leaf<Robot> for MoveTo {
             }
         }
         let arm = cx.world.arm(goal.arm).map_err(fail::hal)?;
-        let from = arm.state().tool;
-        let command = Self::command(&goal, &from)?;
+        let state = arm.state();
+        let command = Self::command(&goal, &state.tool)?;
+        if let (ArmCommand::Follow { trajectory, .. }, Some(chain)) = (&command, arm.kinematics()) {
+            // The whole path is checked before the arm moves: failing half way would leave
+            // the tool wherever the joints gave out, possibly on the skin.
+            let base_inv = arm.base().inverse();
+            let local: Vec<Waypoint> = trajectory
+                .waypoints()
+                .iter()
+                .map(|w| Waypoint {
+                    time: w.time,
+                    pose: base_inv * w.pose,
+                })
+                .collect();
+            if let Err(e) =
+                check_trajectory(&chain, &state.joints.position, &local, &IkConfig::default())
+            {
+                return Err(Failure::new(
+                    "unreachable",
+                    format!(
+                        "{} arm, trajectory of {} waypoints: {e}",
+                        arm_name(goal.arm),
+                        local.len()
+                    ),
+                ));
+            }
+        }
         arm.command(command).map_err(fail::hal)?;
         self.active = Some(goal);
         Ok(Status::Running)
