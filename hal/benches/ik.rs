@@ -3,27 +3,13 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hal::JointVector;
 use hal::kinematics::{Chain, IkConfig, IkSolver, ik_step, solve};
 use nalgebra::{Translation3, UnitQuaternion};
-
-fn ready() -> JointVector {
-    use std::f64::consts::PI;
-    JointVector::from_column_slice(&[
-        0.0,
-        -PI / 4.0,
-        0.0,
-        -3.0 * PI / 4.0,
-        0.0,
-        PI / 2.0,
-        PI / 4.0,
-    ])
-}
 
 fn ik(c: &mut Criterion) {
     let chain = Chain::panda().expect("the embedded URDF loads");
     let cfg = IkConfig::default();
-    let q0 = ready();
+    let q0 = hal::kinematics::ready_pose();
     // 10 cm sideways and down, tilted 10°: a typical approach move, many steps away.
     let start = chain.fk(&q0);
     let target = hal::Pose::from_parts(

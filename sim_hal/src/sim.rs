@@ -7,8 +7,8 @@ use std::time::Duration;
 
 use hal::kinematics::Chain;
 use hal::{
-    Arm, ArmId, Camera, CameraId, Clock, ForceTorque, Hal, HalError, Hand, JointVector, Pose,
-    SurfaceMesh, SurfaceScanner, Vec3, Wrench,
+    Arm, ArmId, Camera, CameraId, Clock, ForceTorque, Hal, HalError, Hand, Pose, SurfaceMesh,
+    SurfaceScanner, Vec3, Wrench,
 };
 use nalgebra::{Translation3, UnitQuaternion};
 use rand::SeedableRng;
@@ -39,19 +39,7 @@ pub const GRIPPER_TOOL: f64 = 0.1034;
 /// The F/T sensor sits this far behind the fingertip, along the tool z axis.
 const SENSOR_BEHIND_TIP: f64 = 0.15;
 
-/// Franka's "ready" configuration: elbow up, flange pointing down.
-pub fn ready_pose() -> JointVector {
-    use std::f64::consts::PI;
-    JointVector::from([
-        0.0,
-        -PI / 4.0,
-        0.0,
-        -3.0 * PI / 4.0,
-        0.0,
-        PI / 2.0,
-        PI / 4.0,
-    ])
-}
+pub use hal::kinematics::ready_pose;
 
 fn along_z(d: f64) -> Pose {
     Pose::from_parts(Translation3::new(0.0, 0.0, d), UnitQuaternion::identity())

@@ -15,3 +15,17 @@ pub use ik::{
 };
 pub use reach::{Unreachable, UnreachableReason, check_trajectory};
 pub use urdf::{ChainError, PANDA_BASE_LINK, PANDA_FLANGE_LINK, PANDA_URDF};
+
+/// Franka's "ready" configuration (elbow up, flange pointing down), rad.
+pub fn ready_pose() -> crate::JointVector {
+    use std::f64::consts::PI;
+    crate::JointVector::from([
+        0.0,
+        -PI / 4.0,
+        0.0,
+        -3.0 * PI / 4.0,
+        0.0,
+        PI / 2.0,
+        PI / 4.0,
+    ])
+}

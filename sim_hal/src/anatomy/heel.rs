@@ -29,13 +29,7 @@ fn radius(s: f64) -> f64 {
 pub(super) fn build(res: Resolution) -> (SurfaceMesh, Vec3) {
     let (around, along) = res.grid();
     let len = 0.16;
-    let profile: Vec<(f64, f64)> = (0..=along)
-        .map(|i| {
-            let s = i as f64 / along as f64;
-            (START_X + len * s, radius(s))
-        })
-        .collect();
-    let mesh = revolve(&profile, around, 0.0, AXIS_Z);
+    let mesh = revolve(START_X, len, AXIS_Z, (around, along), radius);
     // Heel ulcers sit on the posterior heel, where it presses on the mattress when supine.
     let s = 0.7;
     (mesh, Vec3::new(START_X + len * s, 0.0, AXIS_Z + radius(s)))

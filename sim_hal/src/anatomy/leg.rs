@@ -34,13 +34,7 @@ pub fn radius(s: f64) -> f64 {
 
 pub(super) fn build(res: Resolution) -> (SurfaceMesh, Vec3) {
     let (around, along) = res.grid();
-    let profile: Vec<(f64, f64)> = (0..=along)
-        .map(|i| {
-            let s = i as f64 / along as f64;
-            (ANKLE_X + LENGTH * s, radius(s))
-        })
-        .collect();
-    let mesh = revolve(&profile, around, 0.0, AXIS_Z);
+    let mesh = revolve(ANKLE_X, LENGTH, AXIS_Z, (around, along), radius);
     // Venous ulcers are most common just above the medial malleolus; the strip trials use
     // the top of the lower third of the leg.
     let s = 0.35;

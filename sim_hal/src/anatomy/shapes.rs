@@ -2,11 +2,26 @@
 
 use hal::{SurfaceMesh, Vec3};
 
-/// A surface of revolution about the line (y, z) = (cy, cz) parallel to x, through the
-/// profile points (x, radius) in increasing x, closed with flat caps at both ends.
-pub fn revolve(profile: &[(f64, f64)], around: usize, cy: f64, cz: f64) -> SurfaceMesh {
+/// A surface of revolution about the line y = 0, z = `cz` (parallel to x), from
+/// x = `start` over `length`, with radius `radius(s)` at fraction s ∈ [0, 1] along it,
+/// closed with flat caps; `grid` = (points around, segments along).
+pub fn revolve(
+    start: f64,
+    length: f64,
+    cz: f64,
+    grid: (usize, usize),
+    radius: impl Fn(f64) -> f64,
+) -> SurfaceMesh {
+    let (around, along) = grid;
+    let cy = 0.0;
+    let profile: Vec<(f64, f64)> = (0..=along)
+        .map(|i| {
+            let s = i as f64 / along as f64;
+            (start + length * s, radius(s))
+        })
+        .collect();
     let mut v = Vec::with_capacity(profile.len() * around + 2);
-    for &(x, r) in profile {
+    for &(x, r) in &profile {
         for k in 0..around {
             let phi = std::f64::consts::TAU * k as f64 / around as f64;
             v.push(Vec3::new(x, cy + r * phi.cos(), cz + r * phi.sin()));
