@@ -9,6 +9,7 @@
 //! `safety` (the safety envelope stopped or refuses motion). Each node documents its own.
 
 pub mod motion;
+pub mod placement;
 pub mod sensing;
 
 mod fail;

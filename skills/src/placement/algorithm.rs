@@ -1,0 +1,444 @@
+//! Algorithm 1 of the paper ("Numerical Solution for Bimanual Tape Placing Pose").
+//!
+//! The tape is N = round(l / l_e) rigid elements. The middle element is placed at the
+//! skin point closest to the requested point, and the tape starts as the straight line
+//! through it along the requested direction projected into the tangent plane. Each side
+//! then advances on its own: its free part (pivot to end) is the initial straight tape
+//! rotated rigidly about the pivot by the accumulated rotation R_acc; when the next
+//! element comes within ε of the skin it adheres (snapped to its closest skin point) and
+//! becomes the pivot; otherwise R_acc turns by δθ about the axis v = n_prev × n_curr of
+//! the last two adhered elements' normals (the previous axis when they are parallel), which
+//! pitches the free part towards the skin without yawing it. Normals are the mesh's
+//! smooth (vertex-interpolated) normals, so v does not jump at triangle edges.
+//!
+//! Like the paper, this assumes a convex skin (the paper post-processes its scans to be
+//! convex). Its proposed concave extension — check every free element for contact and skip
+//! to the last one in contact, the span before it bridging the hollow — is not built yet.
+
+use std::f64::consts::FRAC_PI_2;
+use std::fmt;
+
+use hal::{Pose, SurfaceMesh, Vec3};
+use nalgebra::{Rotation3, Translation3, Unit, UnitQuaternion};
+use thiserror::Error;
+
+use super::residuals::Residuals;
+
+/// Turning this far without adhering means the skin falls away under the tape (its
+/// radius of curvature would be below l_e·2/π, far sharper than any skin): the side
+/// is stuck, typically because the tape runs off the scanned surface.
+const MAX_TURN: f64 = FRAC_PI_2;
+
+/// Inputs of the planner besides the surface and the placement point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanParams {
+    /// Tape length l, m.
+    pub length: f64,
+    /// Element length l_e, m.
+    pub element: f64,
+    /// Angle step δθ, rad.
+    pub step: f64,
+    /// Adhesion threshold ε, m.
+    pub epsilon: f64,
+}
+
+impl Default for PlanParams {
+    /// 100 mm of tape, 1 mm elements, δθ = 0.5°, ε = 0.1 mm.
+    ///
+    /// ε is a tenth of an element: snapping an element that far onto the skin shortens
+    /// its neighbour distance by only ε²/(2·l_e) = 5 µm, while a δθ step moves the next
+    /// element 8.7 µm, so adhesion is never missed between two steps.
+    fn default() -> Self {
+        PlanParams {
+            length: 0.1,
+            element: 0.001,
+            step: 0.5f64.to_radians(),
+            epsilon: 0.0001,
+        }
+    }
+}
+
+/// One side of the tape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// Elements below the middle (held by the start-side gripper).
+    Start,
+    /// Elements above the middle (held by the end-side gripper).
+    End,
+}
+
+impl fmt::Display for Side {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Side::Start => "start",
+            Side::End => "end",
+        })
+    }
+}
+
+/// Why no plan could be made.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum PlanError {
+    /// Lengths, steps or thresholds that cannot work.
+    #[error("invalid tape parameters: {0}")]
+    Params(String),
+    /// The direction has no component in the skin's tangent plane.
+    #[error("the tape direction is (nearly) along the skin normal at the placement point")]
+    DirectionAlongNormal,
+    /// A side turned a quarter turn without touching the skin (the tape runs off the mesh).
+    #[error(
+        "the {side} side stops adhering after {adhered} of {total} elements: the skin falls away by more than 90° (does the tape run off the surface?)"
+    )]
+    Stuck {
+        /// Which side.
+        side: Side,
+        /// Elements adhered on that side, middle included.
+        adhered: usize,
+        /// Elements of that side, middle included.
+        total: usize,
+    },
+}
+
+/// A plan: where each element ends up, and what each gripper does over the numerical
+/// process (one sample per iteration).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TapePlan {
+    /// Final element positions on the skin, start to end.
+    pub positions: Vec<Vec3>,
+    /// Skin normal at each element.
+    pub normals: Vec<Vec3>,
+    /// Start-side tape end pose over the process (P_s); rotation = R_s,acc · tape frame.
+    pub start_poses: Vec<Pose>,
+    /// End-side tape end pose over the process (P_e).
+    pub end_poses: Vec<Pose>,
+    /// Start-side tension direction (F_s): from the pivot to the tape's start.
+    pub start_tension: Vec<Vec3>,
+    /// End-side tension direction (F_e): from the pivot to the tape's end.
+    pub end_tension: Vec<Vec3>,
+    /// Constraint residual maxima.
+    pub residuals: Residuals,
+    /// Numerical iterations.
+    pub iterations: usize,
+}
+
+/// The advancing state of one side.
+struct SideState {
+    side: Side,
+    /// Direction of advance in element indices (+1 end, −1 start).
+    dir: isize,
+    pivot: usize,
+    last: usize,
+    rot: Rotation3<f64>,
+    axis: Unit<Vec3>,
+    /// Rotation since the last adhesion, rad.
+    turned: f64,
+    tension: Vec3,
+}
+
+impl SideState {
+    fn done(&self) -> bool {
+        self.pivot == self.last
+    }
+}
+
+struct Work<'a> {
+    surface: &'a SurfaceMesh,
+    params: PlanParams,
+    init: Vec<Vec3>,
+    p: Vec<Vec3>,
+    n: Vec<Vec3>,
+    mid: usize,
+    residuals: Residuals,
+}
+
+impl Work<'_> {
+    /// Where free element `j` is while `s` holds its rotation.
+    fn free_position(&self, s: &SideState, j: usize) -> Vec3 {
+        self.p[s.pivot] + s.rot * (self.init[j] - self.init[s.pivot])
+    }
+
+    fn adhere(&mut self, s: &mut SideState, j: usize) {
+        let q = self.surface.closest(&self.free_position(s, j));
+        self.p[j] = q.point;
+        self.n[j] = q.normal;
+        s.pivot = j;
+        s.turned = 0.0;
+    }
+
+    /// One iteration of one side: adhere the next element, or turn by δθ.
+    fn advance(&mut self, s: &mut SideState) -> Result<(), PlanError> {
+        let next = (s.pivot as isize + s.dir) as usize;
+        let p_next = self.free_position(s, next);
+        // The paper's test: the unsigned distance to the skin (a point beyond the mesh's
+        // border is far from it even when it lies in the border triangle's plane).
+        if (p_next - self.surface.closest(&p_next).point).norm() < self.params.epsilon {
+            self.adhere(s, next);
+            return Ok(());
+        }
+        if s.pivot != self.mid {
+            let prev = (s.pivot as isize - s.dir) as usize;
+            let v = self.n[prev].cross(&self.n[s.pivot]);
+            // Parallel normals (flat skin) keep the previous axis.
+            if let Some(axis) = Unit::try_new(v, 1e-12) {
+                s.axis = axis;
+            }
+        }
+        self.residuals.wrinkle = self
+            .residuals
+            .wrinkle
+            .max(s.axis.dot(&self.n[s.pivot]).abs());
+        s.rot = Rotation3::from_axis_angle(&s.axis, self.params.step) * s.rot;
+        s.turned += self.params.step;
+        if s.turned > MAX_TURN {
+            let adhered = s.pivot.abs_diff(self.mid) + 1;
+            let total = s.last.abs_diff(self.mid) + 1;
+            return Err(PlanError::Stuck {
+                side: s.side,
+                adhered,
+                total,
+            });
+        }
+        Ok(())
+    }
+
+    /// Pose of a side's tape end and its tension direction now.
+    fn sample(&mut self, s: &mut SideState, frame: &Rotation3<f64>) -> Pose {
+        let end = if s.done() {
+            self.p[s.last]
+        } else {
+            self.free_position(s, s.last)
+        };
+        let span = end - self.p[s.pivot];
+        if let Some(t) = span.try_normalize(1e-12) {
+            s.tension = t;
+        }
+        // The free span is the initial straight tape turned rigidly, so its length is the
+        // sum of its elements' lengths; the residual measures what rounding leaves of that.
+        let free = s.last.abs_diff(s.pivot) as f64 * self.params.element;
+        self.residuals.tension = self.residuals.tension.max((span.norm() - free).abs());
+        let rot = UnitQuaternion::from_rotation_matrix(&(s.rot * frame));
+        Pose::from_parts(Translation3::from(end), rot)
+    }
+}
+
+/// Plan a strip of tape placed at `at` along `direction` on `surface`.
+pub fn plan(
+    surface: &SurfaceMesh,
+    at: Vec3,
+    direction: Vec3,
+    params: &PlanParams,
+) -> Result<TapePlan, PlanError> {
+    let PlanParams {
+        length,
+        element,
+        step,
+        epsilon,
+        ..
+    } = *params;
+    let finite = [length, element, step, epsilon]
+        .iter()
+        .all(|x| x.is_finite());
+    if !finite
+        || element <= 0.0
+        || length < 2.0 * element
+        || step <= 0.0
+        || step > 0.5
+        || epsilon <= 0.0
+    {
+        return Err(PlanError::Params(format!(
+            "need element > 0, length ≥ 2 elements, 0 < δθ ≤ 0.5 rad, ε > 0 (got l = {length}, l_e = {element}, δθ = {step}, ε = {epsilon})"
+        )));
+    }
+    let n_elements = (length / element).round() as usize;
+    let mid = n_elements / 2;
+    let q = surface.closest(&at);
+    let normal = q.normal;
+    let d = direction - normal * direction.dot(&normal);
+    let d = d
+        .try_normalize(1e-9 * direction.norm().max(1e-300))
+        .ok_or(PlanError::DirectionAlongNormal)?;
+    let init: Vec<Vec3> = (0..n_elements)
+        .map(|j| q.point + d * ((j as f64 - mid as f64) * element))
+        .collect();
+    let mut work = Work {
+        surface,
+        params: *params,
+        p: init.clone(),
+        n: vec![normal; n_elements],
+        init,
+        mid,
+        residuals: Residuals::default(),
+    };
+    work.p[mid] = q.point;
+    // Tape frame: x along the tape, z out of the skin.
+    let frame = Rotation3::from_basis_unchecked(&[d, normal.cross(&d), normal]);
+    // Turning the end side about n × d pitches it towards −n; the start side mirrors it.
+    let axis = Unit::new_normalize(normal.cross(&d));
+    let new_side = |side, dir: isize, last| SideState {
+        side,
+        dir,
+        pivot: mid,
+        last,
+        rot: Rotation3::identity(),
+        axis: if dir > 0 { axis } else { -axis },
+        turned: 0.0,
+        tension: d * dir as f64,
+    };
+    let mut start = new_side(Side::Start, -1, 0);
+    let mut end = new_side(Side::End, 1, n_elements - 1);
+    let mut out = TapePlan {
+        positions: Vec::new(),
+        normals: Vec::new(),
+        start_poses: Vec::new(),
+        end_poses: Vec::new(),
+        start_tension: Vec::new(),
+        end_tension: Vec::new(),
+        residuals: Residuals::default(),
+        iterations: 0,
+    };
+    while !start.done() || !end.done() {
+        if !end.done() {
+            work.advance(&mut end)?;
+        }
+        if !start.done() {
+            work.advance(&mut start)?;
+        }
+        out.start_poses.push(work.sample(&mut start, &frame));
+        out.end_poses.push(work.sample(&mut end, &frame));
+        out.start_tension.push(start.tension);
+        out.end_tension.push(end.tension);
+        out.iterations += 1;
+    }
+    work.residuals.length = work
+        .p
+        .windows(2)
+        .map(|w| ((w[1] - w[0]).norm() - element).abs())
+        .fold(0.0, f64::max);
+    out.positions = work.p;
+    out.normals = work.n;
+    out.residuals = work.residuals;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::placement::test_surfaces::{cylinder, plane};
+
+    const R: f64 = 0.05;
+
+    fn params(length: f64) -> PlanParams {
+        PlanParams {
+            length,
+            ..PlanParams::default()
+        }
+    }
+
+    #[test]
+    fn around_a_cylinder_the_strip_follows_the_circle() {
+        let s = cylinder(R, 0.2, 512, 20, false);
+        let p = plan(&s, Vec3::new(0.0, 0.0, R + 0.01), Vec3::y(), &params(0.12)).unwrap();
+        assert_eq!(p.positions.len(), 120);
+        for (j, x) in p.positions.iter().enumerate() {
+            let r = (x.y * x.y + x.z * x.z).sqrt();
+            assert!((r - R).abs() < 0.0005, "element {j} at radius {r}");
+            assert!(
+                x.x.abs() < 1e-6,
+                "element {j} stays in the cross-section: x = {}",
+                x.x
+            );
+        }
+        // 120 mm of tape on a 50 mm radius spans 2.4 rad of the circle.
+        let a0 = p.positions[0].y.atan2(p.positions[0].z);
+        let a1 = p.positions[119].y.atan2(p.positions[119].z);
+        // Snapping within ε shortens each neighbour distance by at most ε²/(2·l_e): < 1 %.
+        assert!(
+            ((a1 - a0).abs() * R / 0.119 - 1.0).abs() < 0.01,
+            "arc {}",
+            (a1 - a0).abs()
+        );
+        assert!(
+            p.residuals.wrinkle < 1e-6,
+            "no yaw on a convex cylinder: {}",
+            p.residuals.wrinkle
+        );
+        assert!(
+            p.residuals.length < 2e-5,
+            "inextensible to 20 µm: {}",
+            p.residuals.length
+        );
+    }
+
+    #[test]
+    fn along_the_axis_the_strip_stays_straight() {
+        let s = cylinder(R, 0.3, 256, 60, false);
+        let p = plan(&s, Vec3::new(0.0, 0.0, R + 0.003), Vec3::x(), &params(0.2)).unwrap();
+        for x in &p.positions {
+            assert!(x.y.abs() < 1e-9 && (x.z - R).abs() < 1e-4, "{x:?}");
+        }
+        assert!(
+            p.iterations <= 101,
+            "straight along a generator: no turning, {} iterations",
+            p.iterations
+        );
+    }
+
+    #[test]
+    fn on_a_plane_the_plan_is_flat() {
+        let s = plane(0.2, 20);
+        let p = plan(
+            &s,
+            Vec3::new(0.01, 0.02, 0.05),
+            Vec3::new(1.0, 1.0, 0.3),
+            &params(0.1),
+        )
+        .unwrap();
+        assert!(p.positions.iter().all(|x| x.z.abs() < 1e-12));
+        assert!(
+            p.start_poses
+                .iter()
+                .chain(&p.end_poses)
+                .all(|q| q.rotation.angle() < 0.8),
+            "no rotation but the frame's"
+        );
+        assert_eq!(p.residuals.wrinkle, 0.0);
+        let ends = (p.positions[99] - p.positions[0]).normalize();
+        assert!(
+            (ends - Vec3::new(1.0, 1.0, 0.0).normalize()).norm() < 1e-9,
+            "direction projected into the plane"
+        );
+    }
+
+    #[test]
+    fn tension_points_from_the_pivot_to_the_held_ends() {
+        let s = cylinder(R, 0.2, 256, 20, false);
+        let p = plan(&s, Vec3::new(0.0, 0.0, R), Vec3::y(), &params(0.1)).unwrap();
+        assert!(p.end_tension[0].y > 0.9 && p.start_tension[0].y < -0.9);
+        assert_eq!(p.start_poses.len(), p.iterations);
+        assert!(p.residuals.tension < 1e-9);
+    }
+
+    #[test]
+    fn bad_inputs_are_errors() {
+        let s = plane(0.2, 4);
+        assert_eq!(
+            plan(&s, Vec3::zeros(), Vec3::z(), &params(0.1)),
+            Err(PlanError::DirectionAlongNormal)
+        );
+        assert!(matches!(
+            plan(&s, Vec3::zeros(), Vec3::x(), &params(0.0)),
+            Err(PlanError::Params(_))
+        ));
+        let nan = PlanParams {
+            step: f64::NAN,
+            ..params(0.1)
+        };
+        assert!(matches!(
+            plan(&s, Vec3::zeros(), Vec3::x(), &nan),
+            Err(PlanError::Params(_))
+        ));
+        // Longer than the plane: the ends run off it and can never adhere.
+        let e = plan(&s, Vec3::zeros(), Vec3::x(), &params(0.6)).map(|p| p.iterations);
+        assert!(matches!(e, Err(PlanError::Stuck { .. })), "{e:?}");
+    }
+}
