@@ -20,7 +20,7 @@ pub use skills::Robot;
 pub struct Telemetry {
     /// Control steps taken.
     pub steps: u64,
-    /// Largest true force of the skin on the fingertip, N (the simulator's contact model,
+    /// Largest true force of the skin on either arm's tool, N (the simulator's contact model,
     /// not a sensor reading).
     pub peak_skin_force: f64,
     /// Backend time of that peak.
@@ -95,7 +95,7 @@ impl SimRobot {
     /// Fold the current state into the telemetry.
     fn record(&mut self) {
         let now = self.safe.clock().now();
-        let skin = self.safe.inner().skin_force().norm();
+        let skin = self.safe.inner().peak_skin_force();
         let ft = self
             .safe
             .force_torque()

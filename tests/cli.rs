@@ -512,3 +512,51 @@ fn the_press_too_hard_example_is_stopped_by_the_safety_envelope() {
     );
     assert!(out.contains("safety fault: "), "{}", all(&o));
 }
+
+#[test]
+fn run_refuses_ticks_shorter_than_a_control_step() {
+    let (_d, p) = tree_file("good.ron", GOOD);
+    let o = redress(&["run", s(&p), "-q", "--tick", "100us"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(
+        stderr(&o).contains("shorter than the robot's 1ms control step"),
+        "{}",
+        all(&o)
+    );
+}
+
+#[test]
+fn a_tree_that_forces_success_past_a_safety_stop_does_not_exit_0() {
+    let text = std::fs::read_to_string(example("press_too_hard.ron")).unwrap();
+    let forced = text.replacen("Named(\"press_in\"", "ForceSuccess(Named(\"press_in\"", 1);
+    assert_ne!(forced, text, "the example still names its press `press_in`");
+    let forced = close_force_success(&forced);
+    let (_d, p) = tree_file("forced.ron", &forced);
+    let o = redress(&["run", s(&p), "-q"]);
+    assert_eq!(code(&o), 1, "{}", all(&o));
+    assert!(
+        stdout(&o).contains("result: Success") && stdout(&o).contains("(still active)"),
+        "{}",
+        all(&o)
+    );
+}
+
+/// Close the `ForceSuccess(` opened before `Named("press_in"`: after that node's `)),`.
+fn close_force_success(text: &str) -> String {
+    let start = text.find("ForceSuccess(Named(\"press_in\"").unwrap();
+    let mut depth = 0;
+    for (i, c) in text[start..].char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => {
+                depth -= 1;
+                if depth == 1 {
+                    let at = start + i + 1;
+                    return format!("{})", &text[..at]) + &text[at..];
+                }
+            }
+            _ => {}
+        }
+    }
+    text.to_string()
+}

@@ -108,3 +108,26 @@ fn a_sync_leaf_that_returns_running_is_a_contract_failure() {
     assert_eq!(&*t.failure().unwrap().reason.code, "contract");
     let _ = Success;
 }
+
+#[test]
+fn a_finished_subtree_returns_its_nodes_to_idle() {
+    let text = format!(
+        "TreeFile(main: \"t\", trees: {{ \"t\": Tree(root: Sequence([SubTree(\"s\"), {}])), \"s\": Tree(root: {}) }})",
+        step("b"),
+        sync("a")
+    );
+    let mut t = build(&text);
+    let mut w = World::default();
+    w.script("b", &[Running]);
+    assert_eq!(t.tick(&mut w), Running);
+    let inner = t
+        .nodes()
+        .iter()
+        .position(|n| n.path == "t/Sequence/s[0]/SyncStep")
+        .unwrap();
+    assert_eq!(
+        t.node_status(bt_core::NodeId(inner as u32)),
+        bt_core::NodeStatus::Idle,
+        "reset when the subtree finished"
+    );
+}

@@ -259,3 +259,38 @@ fn a_clean_file_has_no_findings() {
     let r = check(&[("ok.ron", ok)], "ok.ron");
     assert!(r.diagnostics.is_empty(), "{}", r.render());
 }
+
+#[test]
+fn duplicate_fields_and_keys_are_errors_not_last_one_wins() {
+    let r = check(
+        &[("d.ron", "TreeFile(main: \"m\", main: \"n\", trees: {})")],
+        "d.ron",
+    );
+    assert_eq!(located(&r), [("syntax", 1, 21)], "{}", r.render());
+    assert!(r.render().contains("field `main` is given twice"));
+    let r = check(
+        &[(
+            "k.ron",
+            "TreeFile(trees: {\"t\": Tree(blackboard: {\"k\": 1, \"k\": 2}, root: Action(\"AlwaysSuccess\"))})",
+        )],
+        "k.ron",
+    );
+    assert_eq!(located(&r), [("duplicate", 1, 49)], "{}", r.render());
+}
+
+#[test]
+fn includes_of_devices_and_directories_fail_fast() {
+    let text = "TreeFile(include: [\"/dev/zero\", \"/tmp\"], trees: {\"t\": Tree(root: Action(\"AlwaysSuccess\"))})";
+    let dir = std::env::temp_dir().join(format!("bt_core_inc_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("inc.ron");
+    std::fs::write(&f, text).unwrap();
+    let r = validate(&registry(), &bt_core::syntax::FsProvider, &f);
+    let msgs: Vec<&str> = r.errors().map(|d| d.message.as_str()).collect();
+    assert_eq!(msgs.len(), 2, "{}", r.render());
+    assert!(
+        msgs.iter().all(|m| m.contains("not a regular file")),
+        "{msgs:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

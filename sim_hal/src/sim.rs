@@ -157,6 +157,13 @@ impl Sim {
             .unwrap_or_else(Vec3::zeros)
     }
 
+    /// Largest true force of the skin on either arm's tool, N: what the skin feels most.
+    pub fn peak_skin_force(&self) -> f64 {
+        self.skin_force()
+            .norm()
+            .max(self.gripper_arm.contact_force.norm())
+    }
+
     /// Every number that describes the world's state, for determinism checks.
     pub fn snapshot(&self) -> Vec<f64> {
         let mut out = Vec::new();

@@ -44,9 +44,9 @@ fn a_push_beyond_the_limit_stops_all_arms_in_the_same_control_step() {
     );
     let mut breach_step = None;
     for i in 0..3000 {
+        let before = h.inner().skin_force().norm();
         h.control_step().unwrap();
-        let measured = h.force_torque().unwrap().wrench().value.force.norm();
-        if measured > 8.0 && breach_step.is_none() {
+        if h.safety_fault().is_some() && breach_step.is_none() {
             breach_step = Some(i);
             // Detected after this very step: both arms are already commanded to stop.
             for id in [ArmId::Hand, ArmId::Gripper] {
@@ -56,9 +56,11 @@ fn a_push_beyond_the_limit_stops_all_arms_in_the_same_control_step() {
                     "{id:?}: {m:?}"
                 );
             }
+            let now = h.inner().skin_force().norm();
+            // The limit is crossed in this step (sensor noise σ = 0.05 N on each side).
+            assert!(before < 8.3 && now > 7.7, "{before} N → {now} N");
         }
     }
-    assert!(breach_step.is_some(), "the push must exceed the limit");
     let fault = h.safety_fault().expect("fault active");
     assert!(fault.contains("above the 8.00 N limit"), "{fault}");
     assert!(
@@ -169,4 +171,66 @@ fn limits_are_capped_by_the_body_region() {
     assert!(h.set_force_limit(f64::NAN).is_err());
     let hip = safe(Scenario::new(Site::Hip, 1), 500.0);
     assert_eq!(hip.config().force_limit, 180.0, "ISO/TS 15066 pelvis");
+}
+
+#[test]
+fn the_gripper_arm_is_watched_too() {
+    let mut h = safe(Scenario::new(Site::LowerLeg, 15), 15.0);
+    let wound = h.inner().anatomy().wound;
+    move_to(
+        &mut h,
+        ArmId::Gripper,
+        down_at(wound + Vec3::new(0.0, 0.0, 0.03)),
+        1.5,
+        ControlMode::Position,
+    );
+    run_until_settled(&mut h, ArmId::Gripper, 3.0);
+    move_to(
+        &mut h,
+        ArmId::Gripper,
+        down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
+        2.0,
+        ControlMode::Position,
+    );
+    for _ in 0..3000 {
+        h.control_step().unwrap();
+    }
+    let fault = h
+        .safety_fault()
+        .expect("the gripper's push trips the envelope");
+    assert!(fault.starts_with("Gripper arm: contact force"), "{fault}");
+    assert!(
+        h.inner().peak_skin_force() < 15.5,
+        "stopped at the limit: {} N",
+        h.inner().peak_skin_force()
+    );
+}
+
+#[test]
+fn re_biasing_the_sensor_mid_press_does_not_hide_the_force() {
+    let mut h = safe(Scenario::new(Site::LowerLeg, 16), 15.0);
+    let wound = above_wound(&mut h);
+    move_to(
+        &mut h,
+        ArmId::Hand,
+        down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
+        2.0,
+        ControlMode::Position,
+    );
+    while h.inner().skin_force().norm() < 10.0 {
+        h.control_step().unwrap();
+    }
+    h.force_torque().unwrap().bias().unwrap();
+    assert!(
+        h.force_torque().unwrap().wrench().value.force.norm() < 1.0,
+        "the skill's view is zeroed"
+    );
+    while h.safety_fault().is_none() {
+        h.control_step().unwrap();
+    }
+    assert!(
+        h.inner().skin_force().norm() < 15.5,
+        "tripped at the true 15 N, not 25 N: {}",
+        h.inner().skin_force().norm()
+    );
 }

@@ -180,6 +180,9 @@ impl ForceTorque for Fake {
             value: Wrench::from_force(s.force),
         }
     }
+    fn raw_wrench(&self) -> Stamped<Wrench> {
+        self.wrench()
+    }
     fn bias(&mut self) -> Result<(), HalError> {
         Ok(())
     }

@@ -100,6 +100,18 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     };
     let telemetry = sim.telemetry();
     let mut robot = sim.into_robot();
+    // Ticks shorter than one control step would tick the tree again with no robot time
+    // passed: the tree would see a frozen world.
+    let period = robot.control_period();
+    if args.tick < period {
+        writeln!(
+            io.err,
+            "error: --tick {} is shorter than the robot's {} control step",
+            bt_core::duration::format_duration(args.tick),
+            bt_core::duration::format_duration(period)
+        )?;
+        return Ok(Exit::Invalid);
+    }
     if !args.quiet {
         let progress = Progress::stderr(tree.nodes());
         tree.add_observer(Box::new(progress));
@@ -110,9 +122,12 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         realtime: args.realtime,
     };
     let outcome = runner::run(&mut tree, &mut robot, &settings);
-    summarise(&tree, &outcome, &world, &telemetry.snapshot(), io)?;
+    let record = telemetry.snapshot();
+    summarise(&tree, &outcome, &world, &record, io)?;
     Ok(match outcome.finish {
-        Finish::Done(Status::Success) => Exit::Success,
+        // A tree that forced its way past a safety stop did not succeed: the robot is
+        // stopped and waits for a person.
+        Finish::Done(Status::Success) if record.safety_fault.is_none() => Exit::Success,
         Finish::Done(_) | Finish::StillRunning | Finish::Backend(_) => Exit::Failure,
     })
 }

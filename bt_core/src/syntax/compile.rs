@@ -353,12 +353,16 @@ impl<'a, W> Compiler<'a, W> {
                     self.bb.set_initial(slot, v);
                     self.uses[slot.0 as usize].written = true;
                 }
-                Err(e) => self.error(
-                    "port-type",
-                    decl.file,
-                    ast.span.clone(),
-                    format!("initial value of `{key}`: {e}"),
-                ),
+                Err(e) => {
+                    // The key has a value, just a wrong one: no "never written" warning too.
+                    self.uses[slot.0 as usize].written = true;
+                    self.error(
+                        "port-type",
+                        decl.file,
+                        ast.span.clone(),
+                        format!("initial value of `{key}`: {e}"),
+                    )
+                }
             }
         }
     }

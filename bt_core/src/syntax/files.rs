@@ -19,8 +19,28 @@ pub trait SourceProvider {
 /// Reads files from disk.
 pub struct FsProvider;
 
+/// Largest tree file read, bytes: far above any real procedure, small enough that a
+/// mistaken include (a device, a log) fails fast instead of filling memory.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
 impl SourceProvider for FsProvider {
     fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
+        let meta = std::fs::metadata(path)?;
+        if !meta.is_file() {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "not a regular file",
+            ));
+        }
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!(
+                    "{} bytes, more than the {MAX_FILE_BYTES}-byte limit for tree files",
+                    meta.len()
+                ),
+            ));
+        }
         std::fs::read(path)
     }
 }

@@ -195,6 +195,16 @@ fn run<W>(
     for i in keep_first.into_iter().chain(rest) {
         let t = order[i];
         if made > 2 * compile::MAX_NODES {
+            let skipped: Vec<&str> = order[i..].iter().map(|t| t.name.as_str()).collect();
+            diags.push(Diagnostic::error(
+                "too-large",
+                t.file,
+                t.name_span.clone(),
+                format!(
+                    "validation stopped after {made} expanded nodes; not checked: {}",
+                    skipped.join(", ")
+                ),
+            ));
             break;
         }
         let keep = Some(i) == keep_first;

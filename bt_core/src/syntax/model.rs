@@ -300,6 +300,15 @@ impl ModelReader<'_> {
                     AstKind::Map(entries) => {
                         for (k, v) in entries {
                             match &k.kind {
+                                AstKind::Str(key)
+                                    if decl.blackboard.iter().any(|(x, _, _)| x == key) =>
+                                {
+                                    self.error(
+                                        "duplicate",
+                                        k.span.clone(),
+                                        format!("blackboard key `{key}` is given twice"),
+                                    )
+                                }
                                 AstKind::Str(key) => {
                                     decl.blackboard
                                         .push((key.clone(), k.span.clone(), v.clone()))

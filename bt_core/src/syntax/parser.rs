@@ -306,6 +306,13 @@ impl Parser<'_> {
                 let v = p.value()?;
                 Ok((id, v))
             })?;
+            for (i, (f, _)) in fields.iter().enumerate() {
+                if fields[..i].iter().any(|(g, _)| g.name == f.name) {
+                    return Err(
+                        self.err(f.span.clone(), format!("field `{}` is given twice", f.name))
+                    );
+                }
+            }
             return Ok(Ast {
                 kind: AstKind::Struct(name, fields),
                 span: start..self.pos,

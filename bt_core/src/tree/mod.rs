@@ -265,7 +265,10 @@ impl<W> Tree<W> {
             Op::Delay(d) => self.tick_delay(id, w, d),
             Op::RunOnce => self.tick_run_once(id, w),
             Op::KeepRunningUntilFailure => self.tick_keep_running(id, w),
-            Op::SubTree => self.tick_node(self.child(id, 0), w),
+            Op::SubTree => match self.tick_node(self.child(id, 0), w) {
+                Status::Running => Status::Running,
+                s => self.finish(id, w, s),
+            },
             Op::Leaf { .. } => Status::Failure,
         };
         self.set_status(id, s.into());

@@ -115,6 +115,12 @@ pub trait Arm: Send {
     fn command(&mut self, cmd: ArmCommand) -> Result<(), HalError>;
     /// Pose of the arm's base, world frame.
     fn base(&self) -> Pose;
+    /// The arm's estimate of the external force on its tool, N (world frame), with its
+    /// time: on a Panda, libfranka's `O_F_ext_hat_K` from joint torques. `None` when the
+    /// backend has none (the safety envelope then relies on the F/T sensor alone).
+    fn external_force(&self) -> Option<crate::Stamped<Vec3>> {
+        None
+    }
     /// The arm's kinematic chain with its tool offset (base frame to tool), when the
     /// backend knows it: skills check whole trajectories for reachability with it.
     fn kinematics(&self) -> Option<crate::kinematics::Chain> {

@@ -71,6 +71,8 @@ pub struct SafetyEvent {
 pub struct Safe<H> {
     inner: H,
     config: SafetyConfig,
+    /// Raw F/T reading taken as zero contact force.
+    zero: crate::Wrench,
     fault: Option<String>,
     events: Vec<SafetyEvent>,
 }
@@ -79,11 +81,18 @@ const ARMS: [ArmId; 2] = [ArmId::Hand, ArmId::Gripper];
 
 impl<H: Hal> Safe<H> {
     /// Wrap a backend.
-    pub fn new(inner: H, mut config: SafetyConfig) -> Self {
+    /// The F/T sensor's raw reading now is taken as the envelope's zero (nothing may touch
+    /// the patient when the envelope is set up).
+    pub fn new(mut inner: H, mut config: SafetyConfig) -> Self {
         config.force_limit = config.force_limit.min(config.region.max_force());
+        let zero = inner
+            .force_torque()
+            .map(|ft| ft.raw_wrench().value)
+            .unwrap_or_default();
         Safe {
             inner,
             config,
+            zero,
             fault: None,
             events: Vec::new(),
         }
@@ -141,7 +150,9 @@ impl<H: Hal> Safe<H> {
                 format!("force sensor fault: {why}"),
             ));
         }
-        let w = ft.wrench();
+        // The raw reading less the envelope's own zero: a skill re-biasing the sensor in
+        // the middle of a press must not hide the force already on the skin.
+        let w = ft.raw_wrench();
         let age = now.saturating_sub(w.stamp);
         if age > deadline {
             let msg = format!(
@@ -151,10 +162,26 @@ impl<H: Hal> Safe<H> {
             );
             return Some((SafetyEventKind::StaleForceData { age, deadline }, msg));
         }
-        let force = w.value.force.norm();
+        let force = (w.value.force - self.zero.force).norm();
         if !force.is_finite() || force > limit {
             let msg = format!("contact force {force:.2} N above the {limit:.2} N limit");
             return Some((SafetyEventKind::ForceLimit { force, limit }, msg));
+        }
+        // Arms without the F/T sensor are watched through their own external-force
+        // estimate (on a Panda, libfranka's estimate from joint torques).
+        for id in ARMS {
+            let Ok(arm) = self.inner.arm(id) else {
+                continue;
+            };
+            let Some(f) = arm.external_force() else {
+                continue;
+            };
+            let force = f.value.norm();
+            if !force.is_finite() || force > limit {
+                let msg =
+                    format!("{id:?} arm: contact force {force:.2} N above the {limit:.2} N limit");
+                return Some((SafetyEventKind::ForceLimit { force, limit }, msg));
+            }
         }
         None
     }

@@ -16,7 +16,7 @@ use std::time::Duration;
 use hal::kinematics::{Chain, pose_error};
 use hal::{
     Arm, ArmCommand, ArmState, CartesianTrajectory, ControlMode, HalError, Health, JointState,
-    JointVector, Motion, Pose, StopReason, Vec3,
+    JointVector, Motion, Pose, Stamped, StopReason, Vec3,
 };
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion};
 
@@ -354,6 +354,15 @@ impl Arm for SimArm {
 
     fn base(&self) -> Pose {
         self.base
+    }
+
+    /// The simulated estimate is the true contact force: a real Panda's estimate from
+    /// joint torques is noisier (a few newtons), which the model does not add yet.
+    fn external_force(&self) -> Option<Stamped<Vec3>> {
+        Some(Stamped {
+            stamp: self.now,
+            value: self.contact_force,
+        })
     }
 
     fn kinematics(&self) -> Option<Chain> {

@@ -62,6 +62,9 @@ impl ForceTorque for SimForceTorque {
             },
         }
     }
+    fn raw_wrench(&self) -> Stamped<Wrench> {
+        self.sample
+    }
     fn bias(&mut self) -> Result<(), HalError> {
         self.bias = self.sample.value;
         Ok(())
