@@ -2,6 +2,7 @@
 
 mod image;
 mod mesh;
+pub mod primitives;
 mod spatial;
 mod trajectory;
 

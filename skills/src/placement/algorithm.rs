@@ -11,15 +11,20 @@
 //! pitches the free part towards the skin without yawing it. Normals are the mesh's
 //! smooth (vertex-interpolated) normals, so v does not jump at triangle edges.
 //!
-//! Like the paper, this assumes a convex skin (the paper post-processes its scans to be
-//! convex). Its proposed concave extension — check every free element for contact and skip
-//! to the last one in contact, the span before it bridging the hollow — is not built yet.
+//! Concave extension (proposed by the paper, which post-processed its scans to be convex):
+//! on concave skin a *later* free element can meet the skin before the next one does. The
+//! whole free part is checked for contact with one ray cast along it (the free part is
+//! straight, so this covers every free element); if it meets the skin, the side skips to
+//! the element at the contact: it adheres, the elements before it bridge the hollow on
+//! the straight taut span (reported as bridged, not adhered), and the held part is
+//! re-aimed through the new pivot.
 
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 
 use hal::{Pose, SurfaceMesh, Vec3};
 use nalgebra::{Rotation3, Translation3, Unit, UnitQuaternion};
+use parry3d_f64::query::{Ray, RayCast};
 use thiserror::Error;
 
 use super::residuals::Residuals;
@@ -40,10 +45,12 @@ pub struct PlanParams {
     pub step: f64,
     /// Adhesion threshold ε, m.
     pub epsilon: f64,
+    /// Apply the concave extension.
+    pub concave: bool,
 }
 
 impl Default for PlanParams {
-    /// 100 mm of tape, 1 mm elements, δθ = 0.5°, ε = 0.1 mm.
+    /// 100 mm of tape, 1 mm elements, δθ = 0.5°, ε = 0.1 mm, concave extension on.
     ///
     /// ε is a tenth of an element: snapping an element that far onto the skin shortens
     /// its neighbour distance by only ε²/(2·l_e) = 5 µm, while a δθ step moves the next
@@ -54,6 +61,7 @@ impl Default for PlanParams {
             element: 0.001,
             step: 0.5f64.to_radians(),
             epsilon: 0.0001,
+            concave: true,
         }
     }
 }
@@ -115,6 +123,8 @@ pub struct TapePlan {
     pub start_tension: Vec<Vec3>,
     /// End-side tension direction (F_e): from the pivot to the tape's end.
     pub end_tension: Vec<Vec3>,
+    /// Elements that bridge a hollow instead of lying on the skin (concave extension).
+    pub bridged: Vec<bool>,
     /// Constraint residual maxima.
     pub residuals: Residuals,
     /// Numerical iterations.
@@ -148,6 +158,7 @@ struct Work<'a> {
     p: Vec<Vec3>,
     n: Vec<Vec3>,
     mid: usize,
+    bridged: Vec<bool>,
     residuals: Residuals,
 }
 
@@ -175,6 +186,9 @@ impl Work<'_> {
             self.adhere(s, next);
             return Ok(());
         }
+        if self.params.concave && self.bridge(s) {
+            return Ok(());
+        }
         if s.pivot != self.mid {
             let prev = (s.pivot as isize - s.dir) as usize;
             let v = self.n[prev].cross(&self.n[s.pivot]);
@@ -199,6 +213,45 @@ impl Work<'_> {
             });
         }
         Ok(())
+    }
+
+    /// Concave extension: if the straight free part meets the skin, skip to the element at
+    /// the contact (see the module docs). Returns whether it skipped.
+    fn bridge(&mut self, s: &mut SideState) -> bool {
+        let le = self.params.element;
+        let remaining = s.last.abs_diff(s.pivot);
+        let next = (s.pivot as isize + s.dir) as usize;
+        let Some(u) = (self.free_position(s, next) - self.p[s.pivot]).try_normalize(1e-12) else {
+            return false;
+        };
+        // Start half an element out: the pivot itself is on the skin.
+        let start = 0.5 * le;
+        let ray = Ray::new((self.p[s.pivot] + u * start).into(), u);
+        let length = remaining as f64 * le - start;
+        let Some(t) = self.surface.trimesh().cast_local_ray(&ray, length, false) else {
+            return false;
+        };
+        let k_off = (((start + t) / le).ceil() as usize).clamp(1, remaining);
+        let k = (s.pivot as isize + s.dir * k_off as isize) as usize;
+        let q = self.surface.closest(&self.free_position(s, k));
+        let chord = q.point - self.p[s.pivot];
+        for i in 1..k_off {
+            let j = (s.pivot as isize + s.dir * i as isize) as usize;
+            self.p[j] = self.p[s.pivot] + chord * (i as f64 / k_off as f64);
+            self.n[j] = self.surface.closest(&self.p[j]).normal;
+            self.bridged[j] = true;
+        }
+        self.p[k] = q.point;
+        self.n[k] = q.normal;
+        if let Some(fix) = chord
+            .try_normalize(1e-12)
+            .and_then(|c| Rotation3::rotation_between(&u, &c))
+        {
+            s.rot = fix * s.rot;
+        }
+        s.pivot = k;
+        s.turned = 0.0;
+        true
     }
 
     /// Pose of a side's tape end and its tension direction now.
@@ -267,6 +320,7 @@ pub fn plan(
         n: vec![normal; n_elements],
         init,
         mid,
+        bridged: vec![false; n_elements],
         residuals: Residuals::default(),
     };
     work.p[mid] = q.point;
@@ -293,6 +347,7 @@ pub fn plan(
         end_poses: Vec::new(),
         start_tension: Vec::new(),
         end_tension: Vec::new(),
+        bridged: Vec::new(),
         residuals: Residuals::default(),
         iterations: 0,
     };
@@ -317,13 +372,15 @@ pub fn plan(
     out.positions = work.p;
     out.normals = work.n;
     out.residuals = work.residuals;
+    out.bridged = work.bridged;
     Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::placement::test_surfaces::{cylinder, plane};
+    use hal::SurfaceMesh;
+    use hal::types::primitives::{cylinder, plane};
 
     const R: f64 = 0.05;
 
@@ -410,12 +467,129 @@ mod tests {
     }
 
     #[test]
+    fn a_concave_fillet_is_followed_up_the_wall() {
+        // Floor, a 2 mm concave fillet, a wall: n_prev × n_curr flips on concave skin, so
+        // the δθ steps lift the held part and the strip follows the fillet up the wall.
+        let s = profile_surface(&fillet_profile(0.030, 0.002));
+        for concave in [true, false] {
+            let p = plan(
+                &s,
+                Vec3::new(0.0, 0.0, 0.001),
+                Vec3::x(),
+                &PlanParams {
+                    concave,
+                    ..params(0.1)
+                },
+            )
+            .unwrap();
+            assert!(
+                p.positions
+                    .iter()
+                    .all(|x| s.closest(x).distance.abs() < 1e-9),
+                "all on the skin"
+            );
+            assert!(
+                p.positions.iter().any(|x| x.z > 0.01),
+                "the strip climbs the wall"
+            );
+            assert!(
+                p.residuals.length < 0.0001,
+                "inextensible: {}",
+                p.residuals.length
+            );
+        }
+    }
+
+    #[test]
+    fn a_narrow_hollow_is_bridged_by_the_extension() {
+        // Flat skin with a hollow 10 mm wide and 3 mm deep at x = 20–30 mm: a taut strip
+        // spans it. Without the extension the paper's algorithm lowers the strip into it.
+        let s = profile_surface(&hollow_profile(0.020, 0.010, 0.003));
+        let at = Vec3::new(0.0, 0.0, 0.001);
+        let p = plan(&s, at, Vec3::x(), &params(0.1)).unwrap();
+        let bridged: Vec<f64> = p
+            .positions
+            .iter()
+            .zip(&p.bridged)
+            .filter(|(_, b)| **b)
+            .map(|(x, _)| x.x)
+            .collect();
+        assert!(
+            bridged.len() >= 8,
+            "the span over the hollow is bridged: {bridged:?}"
+        );
+        assert!(
+            bridged.iter().all(|x| (0.019..=0.031).contains(x)),
+            "{bridged:?}"
+        );
+        assert!(
+            p.positions.iter().all(|x| x.z > -1e-6),
+            "nothing goes into the hollow"
+        );
+        let without = plan(
+            &s,
+            at,
+            Vec3::x(),
+            &PlanParams {
+                concave: false,
+                ..params(0.1)
+            },
+        );
+        let deepest = without.map(|w| w.positions.iter().map(|x| x.z).fold(0.0, f64::min));
+        assert!(
+            !matches!(deepest, Ok(z) if z > -0.001),
+            "the plain algorithm enters the hollow: {deepest:?}"
+        );
+    }
+
+    #[test]
     fn tension_points_from_the_pivot_to_the_held_ends() {
         let s = cylinder(R, 0.2, 256, 20, false);
         let p = plan(&s, Vec3::new(0.0, 0.0, R), Vec3::y(), &params(0.1)).unwrap();
         assert!(p.end_tension[0].y > 0.9 && p.start_tension[0].y < -0.9);
         assert_eq!(p.start_poses.len(), p.iterations);
         assert!(p.residuals.tension < 1e-9);
+    }
+
+    /// Floor up to x0, a concave quarter circle of radius r, a wall up to z = 0.05.
+    fn fillet_profile(x0: f64, r: f64) -> Vec<(f64, f64)> {
+        let mut p = vec![(-0.1, 0.0)];
+        p.extend((0..=40).map(|k| {
+            let a = std::f64::consts::FRAC_PI_2 * k as f64 / 40.0;
+            (x0 + r * a.sin(), r - r * a.cos())
+        }));
+        p.push((x0 + r, 0.05));
+        p
+    }
+
+    /// Flat at z = 0 with a hollow z = −depth·sin²(π(x − x0)/width) over [x0, x0 + width].
+    fn hollow_profile(x0: f64, width: f64, depth: f64) -> Vec<(f64, f64)> {
+        let mut p = vec![(-0.1, 0.0)];
+        p.extend((0..=40).map(|k| {
+            let u = k as f64 / 40.0;
+            (
+                x0 + width * u,
+                -depth * (std::f64::consts::PI * u).sin().powi(2),
+            )
+        }));
+        p.push((0.15, 0.0));
+        p
+    }
+
+    /// A profile (x, z) extruded over y in ±0.05, normals towards +z (−x on walls).
+    fn profile_surface(profile: &[(f64, f64)]) -> SurfaceMesh {
+        let mut v = Vec::new();
+        for &(x, z) in profile {
+            v.push(Vec3::new(x, -0.05, z));
+            v.push(Vec3::new(x, 0.05, z));
+        }
+        let mut t = Vec::new();
+        for i in 0..profile.len() as u32 - 1 {
+            let (a, b, c, d) = (2 * i, 2 * i + 1, 2 * i + 3, 2 * i + 2);
+            t.push([a, d, c]);
+            t.push([a, c, b]);
+        }
+        SurfaceMesh::new(v, t).unwrap()
     }
 
     #[test]

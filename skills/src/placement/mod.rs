@@ -2,8 +2,6 @@
 
 mod algorithm;
 mod residuals;
-#[cfg(test)]
-mod test_surfaces;
 
 pub use algorithm::{PlanError, PlanParams, Side, TapePlan, plan};
 pub use residuals::Residuals;

@@ -1,10 +1,12 @@
-//! Meshes with known geometry for the planner's tests.
+//! Meshes with known geometry: for tests, benchmarks and previews.
 
-use hal::{SurfaceMesh, Vec3};
+use super::mesh::SurfaceMesh;
+use super::spatial::Vec3;
 
 /// A cylinder of radius `r` along x over [−len/2, len/2], axis at the origin, `around`
 /// segments, open ends. `inside`: normals point towards the axis (a concave trough).
 pub fn cylinder(r: f64, len: f64, around: usize, along: usize, inside: bool) -> SurfaceMesh {
+    let (around, along) = (around.max(3), along.max(1));
     let mut v = Vec::new();
     for i in 0..=along {
         let x = -len / 2.0 + len * i as f64 / along as f64;
@@ -27,11 +29,12 @@ pub fn cylinder(r: f64, len: f64, around: usize, along: usize, inside: bool) -> 
             }
         }
     }
-    SurfaceMesh::new(v, t).expect("valid test cylinder")
+    SurfaceMesh::new(v, t).expect("a cylinder with ≥ 3 segments is valid")
 }
 
 /// The plane z = 0 over [−s, s]², `n` × `n` cells.
 pub fn plane(s: f64, n: usize) -> SurfaceMesh {
+    let n = n.max(1);
     let mut v = Vec::new();
     for i in 0..=n {
         for j in 0..=n {
@@ -50,5 +53,5 @@ pub fn plane(s: f64, n: usize) -> SurfaceMesh {
             t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
         }
     }
-    SurfaceMesh::new(v, t).expect("valid test plane")
+    SurfaceMesh::new(v, t).expect("a plane with ≥ 1 cell is valid")
 }
