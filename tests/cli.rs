@@ -560,3 +560,46 @@ fn close_force_success(text: &str) -> String {
     }
     text.to_string()
 }
+
+#[test]
+fn plan_previews_a_strip_and_writes_it_as_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("plan.json");
+    let o = redress(&[
+        "plan",
+        "--site",
+        "leg",
+        "--length",
+        "80",
+        "--json",
+        s(&json),
+    ]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("strip: 80 elements") && out.contains("C_wrinkle"),
+        "{out}"
+    );
+    assert!(out.contains("start side (hand arm): reachable"), "{out}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["elements"].as_array().unwrap().len(), 80);
+    let path = doc["end_gripper"].as_array().unwrap();
+    let t: Vec<f64> = path.iter().map(|w| w["t"].as_f64().unwrap()).collect();
+    assert!(t.windows(2).all(|p| p[1] > p[0]), "timed, increasing");
+}
+
+#[test]
+fn plan_rejects_bad_input_with_exit_2() {
+    for args in [
+        &["plan", "--at", "1,1"][..],
+        &["plan", "--dir", "x,y,z"],
+        &["plan", "--mesh", "/nonexistent.obj"],
+    ] {
+        let o = redress(args);
+        assert_eq!(code(&o), 2, "{args:?}\n{}", all(&o));
+    }
+    let o = redress(&["plan", "--site", "hip", "--dir", "0,0,1"]);
+    assert_eq!(code(&o), 1, "along the normal: no plan\n{}", all(&o));
+    assert!(stdout(&o).contains("no plan:"), "{}", all(&o));
+}

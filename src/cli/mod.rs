@@ -2,6 +2,7 @@
 
 mod graph;
 mod nodes;
+mod plan;
 mod run;
 mod validate;
 
@@ -35,6 +36,8 @@ enum Command {
     Graph(graph::Args),
     /// Run a tree against the simulated robot.
     Run(run::Args),
+    /// Preview one strip of tape: the placement plan, its residuals and reachability.
+    Plan(plan::Args),
 }
 
 /// How the process ends.
@@ -122,6 +125,7 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Nodes(a) => nodes::run(&a, io),
         Command::Graph(a) => graph::run(&a, io),
         Command::Run(a) => run::run(&a, io),
+        Command::Plan(a) => plan::run(&a, io),
     }
 }
 

@@ -46,7 +46,7 @@ pub struct Args {
 
 /// The sites of `--site`, by the names clinicians use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-enum SiteArg {
+pub(super) enum SiteArg {
     /// Lower leg (venous ulcer).
     Leg,
     /// Hip (pressure ulcer).

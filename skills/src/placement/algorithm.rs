@@ -90,7 +90,7 @@ pub enum PlanError {
     /// Lengths, steps or thresholds that cannot work.
     #[error("invalid tape parameters: {0}")]
     Params(String),
-    /// The direction has no component in the skin's tangent plane.
+    /// The direction is within 5.7° of the skin normal: no usable tangent direction.
     #[error("the tape direction is (nearly) along the skin normal at the placement point")]
     DirectionAlongNormal,
     /// A side turned a quarter turn without touching the skin (the tape runs off the mesh).
@@ -308,7 +308,8 @@ pub fn plan(
     let normal = q.normal;
     let d = direction - normal * direction.dot(&normal);
     let d = d
-        .try_normalize(1e-9 * direction.norm().max(1e-300))
+        // Within 5.7° of the normal the tangent direction is too ill-defined to trust.
+        .try_normalize(0.1 * direction.norm().max(1e-300))
         .ok_or(PlanError::DirectionAlongNormal)?;
     let init: Vec<Vec3> = (0..n_elements)
         .map(|j| q.point + d * ((j as f64 - mid as f64) * element))

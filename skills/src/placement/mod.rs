@@ -8,5 +8,5 @@ pub use algorithm::{PlanError, PlanParams, Side, TapePlan, plan};
 pub use residuals::Residuals;
 pub use trajectory::{
     ArmSetup, Execution, ExecutionError, GripperPaths, PANDA_MAX_ACCEL, PANDA_MAX_ANGULAR,
-    PANDA_MAX_SPEED, check_reach, gripper_paths,
+    PANDA_MAX_SPEED, check_arm, check_reach, gripper_paths,
 };

@@ -191,8 +191,24 @@ pub struct ArmSetup<'a> {
     pub q0: JointVector,
 }
 
-/// Check that each arm can follow its gripper path (IK of every waypoint within joint
-/// position and velocity limits); the error names the side and the waypoint.
+/// Check that an arm can follow a gripper path from its joints `q0` (IK of every
+/// waypoint within joint position and velocity limits).
+pub fn check_arm(
+    path: &[Waypoint],
+    arm: &ArmSetup<'_>,
+) -> Result<(), hal::kinematics::Unreachable> {
+    let inv = arm.base.inverse();
+    let local: Vec<Waypoint> = path
+        .iter()
+        .map(|w| Waypoint {
+            time: w.time,
+            pose: inv * w.pose,
+        })
+        .collect();
+    check_trajectory(arm.chain, &arm.q0, &local, &IkConfig::default()).map(|_| ())
+}
+
+/// Check both arms' gripper paths; the error names the side and the waypoint.
 pub fn check_reach(
     paths: &GripperPaths,
     start_arm: &ArmSetup<'_>,
@@ -202,16 +218,7 @@ pub fn check_reach(
         (Side::Start, &paths.start, start_arm),
         (Side::End, &paths.end, end_arm),
     ] {
-        let inv = arm.base.inverse();
-        let local: Vec<Waypoint> = path
-            .iter()
-            .map(|w| Waypoint {
-                time: w.time,
-                pose: inv * w.pose,
-            })
-            .collect();
-        check_trajectory(arm.chain, &arm.q0, &local, &IkConfig::default())
-            .map_err(|reason| ExecutionError::Unreachable { side, reason })?;
+        check_arm(path, arm).map_err(|reason| ExecutionError::Unreachable { side, reason })?;
     }
     Ok(())
 }

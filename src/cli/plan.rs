@@ -1,0 +1,216 @@
+//! `redress plan`: preview one strip of tape on a site's skin — the paper's Algorithm 1,
+//! its constraint residuals, the grippers' timed paths and whether both arms reach them.
+
+use std::path::PathBuf;
+
+use hal::kinematics::{IkConfig, ready_pose, solve};
+use hal::{ArmId, Hal, SurfaceMesh, Vec3, Waypoint};
+use serde::Serialize;
+use sim_hal::{Scenario, Sim};
+use skills::placement::{
+    ArmSetup, Execution, PlanParams, TapePlan, check_arm, gripper_paths, plan,
+};
+
+use super::run::SiteArg;
+use super::{Exit, Io};
+use crate::CliError;
+
+/// Arguments of `redress plan`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Wound site whose skin the strip is planned on.
+    #[arg(long, value_enum, default_value_t = SiteArg::Leg)]
+    site: SiteArg,
+    /// A skin mesh file (.obj, .stl; metres) instead of the site's procedural skin.
+    #[arg(long, value_name = "FILE")]
+    mesh: Option<PathBuf>,
+    /// Placement point X,Y,Z in metres (default: the site's wound point).
+    #[arg(long, value_name = "X,Y,Z", value_parser = vec3, allow_hyphen_values = true)]
+    at: Option<Vec3>,
+    /// Tape direction DX,DY,DZ (projected into the skin's tangent plane).
+    #[arg(long, value_name = "DX,DY,DZ", value_parser = vec3, default_value = "0,1,0", allow_hyphen_values = true)]
+    dir: Vec3,
+    /// Tape length, mm.
+    #[arg(long, value_name = "MM", default_value_t = 100.0)]
+    length: f64,
+    /// Element length, mm.
+    #[arg(long, value_name = "MM", default_value_t = 1.0)]
+    element_mm: f64,
+    /// Angle step δθ, degrees.
+    #[arg(long, value_name = "DEG", default_value_t = 0.5)]
+    step_deg: f64,
+    /// Adhesion threshold ε, mm.
+    #[arg(long, value_name = "MM", default_value_t = 0.1)]
+    epsilon_mm: f64,
+    /// Turn off the concave extension (the paper's algorithm as published).
+    #[arg(long)]
+    convex_only: bool,
+    /// Write the whole plan (elements, both grippers' timed paths) as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+}
+
+fn vec3(s: &str) -> Result<Vec3, String> {
+    let v: Result<Vec<f64>, _> = s.split(',').map(|x| x.trim().parse::<f64>()).collect();
+    match v {
+        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => Ok(Vec3::new(v[0], v[1], v[2])),
+        _ => Err(format!("expected three numbers X,Y,Z, found {s:?}")),
+    }
+}
+
+/// The plan as written with `--json`.
+#[derive(Serialize)]
+struct PlanJson<'a> {
+    elements: Vec<[f64; 3]>,
+    normals: Vec<[f64; 3]>,
+    bridged: &'a [bool],
+    iterations: usize,
+    residuals: [f64; 3],
+    start_gripper: Vec<WaypointJson>,
+    end_gripper: Vec<WaypointJson>,
+    start_tension: Vec<[f64; 3]>,
+    end_tension: Vec<[f64; 3]>,
+}
+
+#[derive(Serialize)]
+struct WaypointJson {
+    t: f64,
+    position: [f64; 3],
+    /// Quaternion (x, y, z, w).
+    rotation: [f64; 4],
+}
+
+fn arr(v: &Vec3) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+fn waypoints(w: &[Waypoint]) -> Vec<WaypointJson> {
+    w.iter()
+        .map(|w| {
+            let q = w.pose.rotation.coords;
+            WaypointJson {
+                t: w.time.as_secs_f64(),
+                position: arr(&w.pose.translation.vector),
+                rotation: [q.x, q.y, q.z, q.w],
+            }
+        })
+        .collect()
+}
+
+/// Whether arm `id` follows `path`, starting where it holds the tape (it grasped its
+/// tape end at the path's first pose).
+fn reach(sim: &mut Sim, id: ArmId, path: &[Waypoint]) -> Result<(), String> {
+    let arm = sim.arm(id).map_err(|e| e.to_string())?;
+    let chain = arm.kinematics().ok_or("the arm has no kinematic model")?;
+    let base = arm.base();
+    let first = path.first().ok_or("empty path")?;
+    let q0 = solve(
+        &chain,
+        &ready_pose(),
+        &(base.inverse() * first.pose),
+        &IkConfig::default(),
+    )
+    .map_err(|e| format!("cannot reach the grasp pose: {e}"))?
+    .q;
+    check_arm(
+        path,
+        &ArmSetup {
+            chain: &chain,
+            base,
+            q0,
+        },
+    )
+    .map_err(|e| e.to_string())
+}
+
+pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
+    let mut scenario = Scenario::new(args.site.into(), 0);
+    scenario.mesh = args.mesh.clone();
+    let mut sim = Sim::new(scenario)?;
+    let skin: SurfaceMesh = sim.anatomy().mesh.clone();
+    let at = args.at.unwrap_or(sim.anatomy().wound);
+    let params = PlanParams {
+        length: args.length * 1e-3,
+        element: args.element_mm * 1e-3,
+        step: args.step_deg.to_radians(),
+        epsilon: args.epsilon_mm * 1e-3,
+        concave: !args.convex_only,
+    };
+    let p: TapePlan = match plan(&skin, at, args.dir, &params) {
+        Ok(p) => p,
+        Err(e) => {
+            writeln!(io.out, "no plan: {e}")?;
+            return Ok(Exit::Failure);
+        }
+    };
+    let bridged = p.bridged.iter().filter(|b| **b).count();
+    writeln!(
+        io.out,
+        "strip: {} elements of {} mm, {} iterations",
+        p.positions.len(),
+        args.element_mm,
+        p.iterations
+    )?;
+    writeln!(
+        io.out,
+        "adhered: {} of {} elements ({} bridge a hollow)",
+        p.positions.len() - bridged,
+        p.positions.len(),
+        bridged
+    )?;
+    let r = p.residuals;
+    writeln!(
+        io.out,
+        "residuals: C_length {:.1} µm, C_tension {:.1} µm, C_wrinkle {:.2e}",
+        r.length * 1e6,
+        r.tension * 1e6,
+        r.wrinkle
+    )?;
+    let paths = match gripper_paths(&p, &Execution::default()) {
+        Ok(g) => g,
+        Err(e) => {
+            writeln!(io.out, "not executable: {e}")?;
+            return Ok(Exit::Failure);
+        }
+    };
+    writeln!(
+        io.out,
+        "placement: {:.2} s at ≤ {} m/s",
+        paths.duration().as_secs_f64(),
+        Execution::default().max_speed
+    )?;
+    let mut reachable = true;
+    for (name, id, path) in [
+        ("start side (hand arm)", ArmId::Hand, &paths.start),
+        ("end side (gripper arm)", ArmId::Gripper, &paths.end),
+    ] {
+        match reach(&mut sim, id, path) {
+            Ok(()) => writeln!(io.out, "{name}: reachable")?,
+            Err(e) => {
+                reachable = false;
+                writeln!(io.out, "{name}: {e}")?;
+            }
+        }
+    }
+    if let Some(path) = &args.json {
+        let doc = PlanJson {
+            elements: p.positions.iter().map(arr).collect(),
+            normals: p.normals.iter().map(arr).collect(),
+            bridged: &p.bridged,
+            iterations: p.iterations,
+            residuals: [r.length, r.tension, r.wrinkle],
+            start_gripper: waypoints(&paths.start),
+            end_gripper: waypoints(&paths.end),
+            start_tension: p.start_tension.iter().map(arr).collect(),
+            end_tension: p.end_tension.iter().map(arr).collect(),
+        };
+        let text = serde_json::to_string_pretty(&doc)?;
+        std::fs::write(path, text)?;
+        writeln!(io.out, "plan written to {}", path.display())?;
+    }
+    Ok(if reachable {
+        Exit::Success
+    } else {
+        Exit::Failure
+    })
+}
