@@ -30,18 +30,22 @@ fn above_wound(h: &mut Safe<Sim>) -> Vec3 {
     wound
 }
 
-#[test]
-fn a_push_beyond_the_limit_stops_all_arms_in_the_same_control_step() {
-    let mut h = safe(Scenario::new(Site::LowerLeg, 11), 8.0);
-    let wound = above_wound(&mut h);
-    // Position control 3 cm into the skin: the tissue would reach ≈ 19 N.
+/// Position control 2 cm below the wound: the tissue would push back with ≈ 25 N.
+fn press_deep(h: &mut Safe<Sim>, id: ArmId, wound: Vec3) {
     move_to(
-        &mut h,
-        ArmId::Hand,
+        h,
+        id,
         down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
         2.0,
         ControlMode::Position,
     );
+}
+
+#[test]
+fn a_push_beyond_the_limit_stops_all_arms_in_the_same_control_step() {
+    let mut h = safe(Scenario::new(Site::LowerLeg, 11), 8.0);
+    let wound = above_wound(&mut h);
+    press_deep(&mut h, ArmId::Hand, wound);
     let mut breach_step = None;
     for i in 0..3000 {
         let before = h.inner().skin_force().norm();
@@ -76,13 +80,7 @@ fn a_push_beyond_the_limit_stops_all_arms_in_the_same_control_step() {
 fn motion_commanded_during_a_fault_never_runs() {
     let mut h = safe(Scenario::new(Site::LowerLeg, 12), 8.0);
     let wound = above_wound(&mut h);
-    move_to(
-        &mut h,
-        ArmId::Hand,
-        down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
-        2.0,
-        ControlMode::Position,
-    );
+    press_deep(&mut h, ArmId::Hand, wound);
     while h.safety_fault().is_none() {
         h.control_step().unwrap();
     }
@@ -185,13 +183,7 @@ fn the_gripper_arm_is_watched_too() {
         ControlMode::Position,
     );
     run_until_settled(&mut h, ArmId::Gripper, 3.0);
-    move_to(
-        &mut h,
-        ArmId::Gripper,
-        down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
-        2.0,
-        ControlMode::Position,
-    );
+    press_deep(&mut h, ArmId::Gripper, wound);
     for _ in 0..3000 {
         h.control_step().unwrap();
     }
@@ -210,13 +202,7 @@ fn the_gripper_arm_is_watched_too() {
 fn re_biasing_the_sensor_mid_press_does_not_hide_the_force() {
     let mut h = safe(Scenario::new(Site::LowerLeg, 16), 15.0);
     let wound = above_wound(&mut h);
-    move_to(
-        &mut h,
-        ArmId::Hand,
-        down_at(wound - Vec3::new(0.0, 0.0, 0.02)),
-        2.0,
-        ControlMode::Position,
-    );
+    press_deep(&mut h, ArmId::Hand, wound);
     while h.inner().skin_force().norm() < 10.0 {
         h.control_step().unwrap();
     }
