@@ -40,6 +40,15 @@ enum Command {
     Plan(plan::Args),
 }
 
+/// Output for people or for tools, as `--format` of `nodes` and `validate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    /// Plain text.
+    Text,
+    /// JSON.
+    Json,
+}
+
 /// How the process ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Exit {

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use bt_core::{NodeKind, NodeManifest, PortDirection, PortSpec};
 
-use super::{Exit, Io};
+use super::{Exit, Format, Io};
 use crate::{CliError, registry};
 
 /// Arguments of `redress nodes`.
@@ -13,12 +13,6 @@ pub struct Args {
     /// `text` for people, `json` (the manifests) for tools.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-enum Format {
-    Text,
-    Json,
 }
 
 /// Group headings, in the order the palette lists its kinds.

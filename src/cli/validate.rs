@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use bt_core::Report;
 use bt_core::syntax::FsProvider;
 
-use super::{Exit, Io};
+use super::{Exit, Format, Io};
 use crate::diagnostics::JsonDiagnostic;
 use crate::{CliError, registry};
 
@@ -18,12 +18,6 @@ pub struct Args {
     /// `text` for people, `json` (an array of findings) for editors.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-enum Format {
-    Text,
-    Json,
 }
 
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
