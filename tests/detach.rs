@@ -1,10 +1,39 @@
-//! Tape initial detachment in the simulator: aligning the nail with a strip's free end.
+//! Tape initial detachment in the simulator: aligning the nail with a strip's free end, on
+//! skin, a skin phantom and tape rolls (the four substrates of the paper's Table I).
 
 use bt_core::Status;
+use hal::Vec3;
 use redress::runner::{self, Finish, Settings};
 use redress::world::SimRobot;
 use sim_hal::tape::SubstrateKind;
-use sim_hal::{Scenario, Site, TapeStrip};
+use sim_hal::{Scenario, Sim, Site, TapeStrip};
+
+/// Where AlignFingertip lands the nail beyond the tape's end, m (its `standoff_mm` default).
+const STANDOFF: f64 = 0.003;
+
+/// Run AlignFingertip in `scenario` from the rough guess `near`; returns the contact point
+/// and the skill's own error estimate (mm).
+fn run_align(scenario: Scenario, near: Vec3, what: &str) -> (Vec3, f64) {
+    let sim = SimRobot::new(scenario).unwrap();
+    let text = format!(
+        r#"TreeFile(main: "t", trees: {{ "t": Tree(root: Action("AlignFingertip", {{
+            "near": [{}, {}, {}], "contact": "{{contact}}", "error_mm": "{{error}}" }})) }})"#,
+        near.x, near.y, near.z
+    );
+    let registry = redress::registry();
+    let mut tree = bt_core::load_str(&registry, "t.ron", &text).unwrap().tree;
+    let mut robot = sim.into_robot();
+    let o = runner::run(&mut tree, &mut robot, &Settings::default());
+    assert_eq!(
+        o.finish,
+        Finish::Done(Status::Success),
+        "{what}: {:?}",
+        tree.failure().map(|f| f.reason.to_string())
+    );
+    let c: std::sync::Arc<[f64]> = tree.blackboard().get("contact").unwrap();
+    let error: f64 = tree.blackboard().get("error").unwrap();
+    (Vec3::new(c[0], c[1], c[2]), error)
+}
 
 /// Align on the free (+x) end of a 60 mm strip over the wound; returns the contact point's
 /// distance from where it should land on the TRUE skin (3 mm beyond the true end), and the
@@ -19,36 +48,40 @@ fn align(site: Site, substrate: SubstrateKind, seed: u64) -> (f64, f64) {
         width_mm: 25.0,
         angle_deg: 0.0,
     }];
-    let sim = SimRobot::new(s).unwrap();
-    let wound = sim.anatomy().wound;
-    let skin = sim.anatomy().mesh.clone();
+    let truth = Sim::new(s.clone()).unwrap();
+    let wound = truth.anatomy().wound;
+    let skin = truth.anatomy().mesh.clone();
     // A rough guess of the end, 4 mm off, as a designer's layout would give it.
-    let near = wound + hal::Vec3::new(0.034, 0.003, 0.0);
-    let text = format!(
-        r#"TreeFile(main: "t", trees: {{ "t": Tree(root: Action("AlignFingertip", {{
-            "near": [{}, {}, {}], "contact": "{{contact}}", "error_mm": "{{error}}" }})) }})"#,
-        near.x, near.y, near.z
-    );
-    let registry = redress::registry();
-    let mut tree = bt_core::load_str(&registry, "t.ron", &text).unwrap().tree;
-    let mut robot = sim.into_robot();
-    let o = runner::run(&mut tree, &mut robot, &Settings::default());
-    assert_eq!(
-        o.finish,
-        Finish::Done(Status::Success),
-        "{site:?} {substrate:?}: {:?}",
-        tree.failure().map(|f| f.reason.to_string())
-    );
-    let c: std::sync::Arc<[f64]> = tree.blackboard().get("contact").unwrap();
-    let error: f64 = tree.blackboard().get("error").unwrap();
-    let true_end = skin
-        .closest(&(wound + hal::Vec3::new(0.03, 0.0, 0.0)))
-        .point;
+    let near = wound + Vec3::new(0.034, 0.003, 0.0);
+    let (contact, error) = run_align(s, near, &format!("{site:?} {substrate:?}"));
+    let true_end = skin.closest(&(wound + Vec3::new(0.03, 0.0, 0.0))).point;
     let landing = skin
-        .closest(&(true_end + hal::Vec3::new(0.003, 0.0, 0.0)))
+        .closest(&(true_end + Vec3::new(STANDOFF, 0.0, 0.0)))
         .point;
-    let off = (hal::Vec3::new(c[0], c[1], c[2]) - landing).norm();
+    let off = (contact - landing).norm();
     (off * 1e3, error)
+}
+
+/// Align on the free end of a tape roll of `radius_mm` standing on the table; returns the
+/// contact point's distance from the true landing point (3 mm of the roll's surface beyond
+/// the true end, from the simulator's own tape edge), the skill's error estimate, both mm,
+/// and the contact's offset from the landing point along the tape, mm (+: into the tape).
+fn align_on_roll(radius_mm: f64, seed: u64) -> (f64, f64, f64) {
+    let s = Scenario::roll(Site::LowerLeg, radius_mm, seed);
+    // The same scenario builds the same world: its tape edge is the truth the robot's
+    // world has, which the runner's boxed robot no longer shows.
+    let truth = Sim::new(s.clone()).unwrap();
+    let edge = truth.tape_edge().unwrap();
+    // A rough guess, 4 mm beyond the end and 3 mm to the side, on the roll.
+    let near = edge.point_at(-0.004, 0.003);
+    let (contact, error) = run_align(s, near, &format!("roll {radius_mm} mm seed {seed}"));
+    let landing = truth
+        .anatomy()
+        .mesh
+        .closest(&edge.point_at(-STANDOFF, 0.0))
+        .point;
+    let along = edge.geometry().local(&contact).s + STANDOFF;
+    ((contact - landing).norm() * 1e3, error, along * 1e3)
 }
 
 #[test]
@@ -67,6 +100,25 @@ fn the_nail_lands_within_2_mm_of_its_place_beyond_the_tapes_end() {
             assert!(
                 error < 2.0,
                 "{site:?} {substrate:?} seed {seed}: estimate {error:.2} mm"
+            );
+        }
+    }
+}
+
+/// On a roll the tape seen from above is about as long as it is wide (some 15 × 14 px), so
+/// the skill finds its end from the mask's end line, not from a centre line.
+#[test]
+fn on_a_tape_roll_the_nail_lands_within_2_mm_of_its_place_beyond_the_end() {
+    for radius_mm in [20.0, 25.0] {
+        for seed in 0..3 {
+            let (off, error, along) = align_on_roll(radius_mm, seed);
+            assert!(
+                off < 2.0,
+                "roll {radius_mm} mm seed {seed}: {off:.2} mm off ({along:+.2} mm along the tape)"
+            );
+            assert!(
+                error < 2.0,
+                "roll {radius_mm} mm seed {seed}: estimate {error:.2} mm"
             );
         }
     }

@@ -15,7 +15,7 @@ pub mod scenario;
 mod sim;
 pub mod tape;
 
-pub use anatomy::{Anatomy, Resolution, Site};
+pub use anatomy::{Anatomy, Resolution, Site, TapeRoll};
 pub use error::SimError;
 pub use scenario::{Fault, Noise, Scenario, TapeStrip};
 pub use sim::{FINGERTIP_RADIUS, PERIOD, Sim, ready_pose};

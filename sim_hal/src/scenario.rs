@@ -11,15 +11,25 @@
 //!     tapes: [(length_mm: 120.0, width_mm: 25.0, angle_deg: 0.0)],   // around the wound
 //!     held_tape: Some((length_mm: 150.0, width_mm: 25.0)),  // a fresh strip between the grips
 //!     substrate: Skin,         // Skin | Phantom | Roll: what `tapes` stick to
+//!     roll: None,              // Some((radius_mm: 20.0)): a tape roll instead of the skin
 //!     faults: [FtDropout(from_s: 1.0, until_s: 1.5)],
 //! )
 //! ```
+//!
+//! With `roll: Some((radius_mm: 20.0, width_mm: 25.0, free_arc_mm: 60.0))` the world's
+//! surface (what contacts, cameras and the scanner see) is that roll standing on the table
+//! under the site's wound, and the tape whose end a nail lifts is the roll's outer layer
+//! (`anatomy/roll.rs`); `anatomy.wound` is then the middle of its free end. A roll implies
+//! `substrate: Roll` (left out, or `Skin` as by default, it becomes `Roll`; `Phantom` is
+//! an error), and `substrate: Roll` needs a roll. The roll's outer layer is the only
+//! strip: `tapes` and `mesh` cannot be combined with a roll (a located error). The site
+//! still sets the reference position and the body region's force limits.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::anatomy::{Resolution, Site};
+use crate::anatomy::{Resolution, Site, TapeRoll};
 use crate::contact::Tissue;
 use hal::text::locate;
 
@@ -125,9 +135,14 @@ pub struct Scenario {
     pub held_tape: Option<HeldTape>,
     /// What the `tapes` stick to, for lifting their ends: `Skin` (default), `Phantom` or
     /// `Roll`. Sets the adhesion energy, and for `Phantom` and `Roll` the tissue's Young's
-    /// modulus and friction (see `tape/edge.rs`); the geometry stays the site's.
+    /// modulus and friction (see `tape/edge.rs`). `Roll` needs `roll`, which sets the
+    /// geometry; otherwise the geometry stays the site's.
     #[serde(default = "skin")]
     pub substrate: SubstrateKind,
+    /// A tape roll standing on the table under the wound, replacing the skin: its outer
+    /// layer is the tape to lift (see the module doc).
+    #[serde(default)]
+    pub roll: Option<TapeRoll>,
 }
 
 fn skin() -> SubstrateKind {
@@ -152,7 +167,37 @@ impl Scenario {
             faults: Vec::new(),
             held_tape: None,
             substrate: SubstrateKind::Skin,
+            roll: None,
         }
+    }
+
+    /// A tape roll of `radius_mm` (default width and labelled arc) under a site's wound.
+    pub fn roll(site: Site, radius_mm: f64, seed: u64) -> Self {
+        Scenario {
+            roll: Some(TapeRoll::new(radius_mm)),
+            substrate: SubstrateKind::Roll,
+            ..Scenario::new(site, seed)
+        }
+    }
+
+    /// What the tape to lift sticks to: `Roll` whenever there is a roll, else `substrate`.
+    pub fn substrate_kind(&self) -> SubstrateKind {
+        if self.roll.is_some() {
+            SubstrateKind::Roll
+        } else {
+            self.substrate
+        }
+    }
+
+    /// Check a scenario built in code as [`Scenario::parse`] checks a file's; errors are
+    /// located at 1:1 of `name`.
+    pub fn validate(&self, name: &str) -> Result<(), SimError> {
+        self.check().map_err(|(_, message)| SimError::Scenario {
+            path: name.to_string(),
+            line: 1,
+            column: 1,
+            message,
+        })
     }
 
     /// Read and check a scenario file; errors carry file, line and column.
@@ -172,7 +217,7 @@ impl Scenario {
 
     /// Parse and check scenario text; `name` is used in messages.
     pub fn parse(name: &str, text: &str) -> Result<Self, SimError> {
-        let s: Scenario = ron::from_str(text).map_err(|e| SimError::Scenario {
+        let mut s: Scenario = ron::from_str(text).map_err(|e| SimError::Scenario {
             path: name.to_string(),
             line: e.span.start.line,
             column: e.span.start.col,
@@ -187,6 +232,7 @@ impl Scenario {
                 message,
             }
         })?;
+        s.substrate = s.substrate_kind();
         Ok(s)
     }
 
@@ -240,6 +286,7 @@ impl Scenario {
                 format!("held_tape {h:?}: length_mm must be 20–600 and width_mm positive"),
             ));
         }
+        self.check_roll()?;
         for f in &self.faults {
             let (a, b) = match *f {
                 Fault::FtDropout { from_s, until_s }
@@ -250,6 +297,60 @@ impl Scenario {
             if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b) {
                 return Err(("faults", format!("fault {f:?}: needs 0 ≤ from_s < until_s")));
             }
+        }
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// The roll's sizes and what cannot go with a roll.
+    pub(crate) fn check_roll(&self) -> Result<(), (&'static str, String)> {
+        let Some(roll) = &self.roll else {
+            if self.substrate == SubstrateKind::Roll {
+                return Err((
+                    "substrate",
+                    "substrate: Roll needs a roll to be the substrate's geometry, e.g. \
+                     `roll: Some((radius_mm: 20.0))`"
+                        .into(),
+                ));
+            }
+            return Ok(());
+        };
+        let sizes = [
+            ("roll.radius_mm", roll.radius_mm, 5.0, 100.0),
+            ("roll.width_mm", roll.width_mm, 5.0, 100.0),
+        ];
+        for (name, v, lo, hi) in sizes {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err((name, format!("{name} must be {lo}–{hi} mm, found {v}")));
+            }
+        }
+        if !(roll.free_arc_mm.is_finite() && roll.free_arc_mm > 0.0) {
+            return Err((
+                "roll.free_arc_mm",
+                format!(
+                    "roll.free_arc_mm must be a positive length, found {}",
+                    roll.free_arc_mm
+                ),
+            ));
+        }
+        if self.substrate == SubstrateKind::Phantom {
+            return Err((
+                "substrate",
+                "a roll is its own substrate: leave `substrate` out or make it Roll".into(),
+            ));
+        }
+        if !self.tapes.is_empty() {
+            return Err((
+                "tapes",
+                "with a roll its outer layer is the only strip: leave `tapes` empty".into(),
+            ));
+        }
+        if self.mesh.is_some() {
+            return Err((
+                "mesh",
+                "a roll replaces the skin's surface: leave `mesh` out".into(),
+            ));
         }
         Ok(())
     }
@@ -292,6 +393,95 @@ mod tests {
         assert!(
             e.to_string()
                 .starts_with("s.ron:2:12: tissue.poisson must be in [0, 0.5)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_roll_parses_with_its_defaults_and_implies_the_roll_substrate() {
+        let s = Scenario::parse(
+            "s.ron",
+            "Scenario(site: LowerLeg, roll: Some((radius_mm: 20.0)))",
+        )
+        .unwrap();
+        let roll = s.roll.unwrap();
+        assert_eq!(
+            (roll.radius_mm, roll.width_mm, roll.free_arc_mm),
+            (20.0, 25.0, 60.0)
+        );
+        assert_eq!(s.substrate, SubstrateKind::Roll);
+        let s = Scenario::parse(
+            "s.ron",
+            "Scenario(site: Hip, substrate: Roll, roll: Some((radius_mm: 25.0, width_mm: 12.5, free_arc_mm: 40.0)))",
+        )
+        .unwrap();
+        assert_eq!(
+            s.roll,
+            Some(TapeRoll {
+                radius_mm: 25.0,
+                width_mm: 12.5,
+                free_arc_mm: 40.0
+            })
+        );
+        let mut code = Scenario::new(Site::LowerLeg, 1);
+        code.roll = Some(TapeRoll::new(20.0));
+        assert_eq!(
+            code.substrate_kind(),
+            SubstrateKind::Roll,
+            "built in code too"
+        );
+        assert_eq!(Scenario::roll(Site::Hip, 25.0, 2).validate("code"), Ok(()));
+    }
+
+    /// The error's text for a scenario, which must not parse.
+    fn error(text: &str) -> String {
+        Scenario::parse("s.ron", text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn roll_errors_are_located_at_the_field_at_fault() {
+        let e = error("Scenario(\n  site: LowerLeg,\n  substrate: Roll,\n)");
+        assert!(
+            e.starts_with("s.ron:3:3: substrate: Roll needs a roll"),
+            "{e}"
+        );
+        let e = error("Scenario(site: LowerLeg,\n roll: Some((radius_mm: 2.0)))");
+        assert!(
+            e.starts_with("s.ron:2:14: roll.radius_mm must be 5–100 mm, found 2"),
+            "{e}"
+        );
+        let e = error("Scenario(site: LowerLeg, roll: Some((radius_mm: 20.0,\n width_mm: 0.0)))");
+        assert!(
+            e.starts_with("s.ron:2:2: roll.width_mm must be 5–100 mm"),
+            "{e}"
+        );
+        let e = error("Scenario(site: LowerLeg, roll: Some((radius_mm: 20.0, free_arc_mm: -1.0)))");
+        assert!(
+            e.contains("roll.free_arc_mm must be a positive length"),
+            "{e}"
+        );
+        let e = error("Scenario(site: LowerLeg, roll: Some((radius_mm: 20.0, radius: 3.0)))");
+        assert!(e.contains("radius"), "unknown fields are refused: {e}");
+        let e = error("Scenario(site: LowerLeg, roll: Some((width_mm: 20.0)))");
+        assert!(e.contains("radius_mm"), "the radius is required: {e}");
+        let e = error(
+            "Scenario(site: LowerLeg, roll: Some((radius_mm: 20.0)),\n  tapes: [(length_mm: 60.0, width_mm: 25.0)])",
+        );
+        assert!(
+            e.starts_with("s.ron:2:3: with a roll its outer layer is the only strip"),
+            "{e}"
+        );
+        let e =
+            error("Scenario(site: LowerLeg, roll: Some((radius_mm: 20.0)), substrate: Phantom)");
+        assert!(e.contains("a roll is its own substrate"), "{e}");
+        let e =
+            error("Scenario(site: LowerLeg, roll: Some((radius_mm: 20.0)), mesh: Some(\"a.obj\"))");
+        assert!(e.contains("a roll replaces the skin"), "{e}");
+        let mut code = Scenario::new(Site::LowerLeg, 0);
+        code.substrate = SubstrateKind::Roll;
+        let e = code.validate("code").unwrap_err().to_string();
+        assert!(
+            e.starts_with("code:1:1: substrate: Roll needs a roll"),
             "{e}"
         );
     }

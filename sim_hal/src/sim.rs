@@ -19,7 +19,7 @@ use crate::anatomy::{Anatomy, load_mesh};
 use crate::clock::SimClock;
 use crate::contact::{Tissue, sphere_contact};
 use crate::devices::arm::SimArm;
-use crate::devices::camera::{SimCamera, Strip};
+use crate::devices::camera::{SimCamera, TapeRegion};
 use crate::devices::force_torque::SimForceTorque;
 use crate::devices::gripper::SimGripper;
 use crate::devices::hand::SimHand;
@@ -27,7 +27,10 @@ use crate::devices::inspector::SimInspector;
 use crate::devices::scanner::SimScanner;
 use crate::error::SimError;
 use crate::scenario::{Fault, Scenario};
-use crate::tape::{End, NailContact, SimTape, Substrate, SubstrateKind, TapeEdge, TapeMaterial};
+use crate::tape::{
+    ADHESION_STREAM, AdhesionField, EdgeGeometry, End, NailContact, SimTape, Substrate,
+    SubstrateKind, TapeEdge, TapeMaterial,
+};
 
 /// Control and physics period.
 pub const PERIOD: Duration = Duration::from_millis(1);
@@ -75,15 +78,40 @@ pub struct Sim {
 impl Sim {
     /// Build the world of a scenario.
     pub fn new(scenario: Scenario) -> Result<Self, SimError> {
+        scenario
+            .check_roll()
+            .map_err(|(_, message)| SimError::Scenario {
+                path: "scenario".into(),
+                line: 1,
+                column: 1,
+                message,
+            })?;
         let mut anatomy = scenario.site.anatomy(scenario.resolution);
         if let Some(path) = &scenario.mesh {
             anatomy.mesh = load_mesh(path)?;
             anatomy.wound = anatomy.mesh.closest(&anatomy.wound).point;
         }
+        // A roll stands on the table under the site's wound and replaces the skin; its
+        // outer layer is the one strip, and the middle of its free end the new wound point.
+        let roll = match scenario.roll {
+            Some(roll) => {
+                let arc = roll.arc(anatomy.wound);
+                anatomy.mesh =
+                    roll.mesh(anatomy.wound, scenario.resolution)
+                        .map_err(|e| SimError::Mesh {
+                            path: format!("tape roll {roll:?}"),
+                            message: e.to_string(),
+                        })?;
+                anatomy.wound = arc.point(0.0, 0.0);
+                Some((roll, arc))
+            }
+            None => None,
+        };
         let skin = Arc::new(anatomy.mesh.clone());
-        let substrate = Substrate::of(scenario.substrate);
+        let kind = scenario.substrate_kind();
+        let substrate = Substrate::of(kind);
         let mut tissue = scenario.tissue;
-        if scenario.substrate != SubstrateKind::Skin {
+        if kind != SubstrateKind::Skin {
             tissue.youngs_modulus_kpa = substrate.youngs_modulus_kpa;
             tissue.friction = substrate.friction;
         }
@@ -134,19 +162,26 @@ impl Sim {
         let down = UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0);
         let scene_pose = Pose::from_parts((anatomy.wound + Vec3::new(0.0, 0.0, 0.8)).into(), down);
         let mut scene = SimCamera::new(skin.clone(), scene_pose);
-        let strips: Vec<Strip> = scenario
-            .tapes
-            .iter()
-            .map(|t| {
-                let a = t.angle_deg.to_radians();
-                Strip {
-                    center: anatomy.wound + Vec3::new(t.along_mm, t.across_mm, 0.0) * 1e-3,
-                    dir: Vec3::new(a.cos(), a.sin(), 0.0),
-                    half_length: t.length_mm * 0.5e-3,
-                    half_width: t.width_mm * 0.5e-3,
-                }
-            })
-            .collect();
+        let strips: Vec<TapeRegion> = match roll {
+            Some((roll, arc)) => vec![TapeRegion::Arc {
+                arc,
+                length: roll.free_arc_mm * 1e-3,
+                half_width: 0.5 * roll.width(),
+            }],
+            None => scenario
+                .tapes
+                .iter()
+                .map(|t| {
+                    let a = t.angle_deg.to_radians();
+                    TapeRegion::Flat {
+                        center: anatomy.wound + Vec3::new(t.along_mm, t.across_mm, 0.0) * 1e-3,
+                        dir: Vec3::new(a.cos(), a.sin(), 0.0),
+                        half_length: t.length_mm * 0.5e-3,
+                        half_width: t.width_mm * 0.5e-3,
+                    }
+                })
+                .collect(),
+        };
         scene.tapes = strips.clone();
         let mut wrist = wrist;
         wrist.tapes = strips;
@@ -181,21 +216,39 @@ impl Sim {
             anatomy,
             scenario,
         };
-        // The first strip's end along its direction is the free end a nail can lift.
-        if let Some(strip) = sim.wrist.tapes.first().copied() {
-            let tip = sim
-                .skin
-                .closest(&(strip.center + strip.dir * strip.half_length));
-            let inward = (-strip.dir - tip.normal * (-strip.dir).dot(&tip.normal)).normalize();
-            sim.inspector.edge = Some(TapeEdge::new(
-                tip.point,
-                inward,
-                tip.normal,
-                strip.half_width,
-                2.0 * strip.half_length,
-                substrate,
-            ));
-        }
+        // The first strip's end along its direction is the free end a nail can lift (on
+        // a roll, the outer layer's, which runs half a turn before s wraps); its adhesion
+        // varies along it from its own random stream.
+        let seed = sim.scenario.seed ^ ADHESION_STREAM;
+        let edge = match (roll, sim.wrist.tapes.first().copied()) {
+            (Some((roll, arc)), _) => {
+                let geometry = EdgeGeometry::Arc(arc);
+                Some((geometry, 0.5 * roll.width(), geometry.reach()))
+            }
+            (
+                None,
+                Some(TapeRegion::Flat {
+                    center,
+                    dir,
+                    half_length,
+                    half_width,
+                }),
+            ) => {
+                let tip = sim.skin.closest(&(center + dir * half_length));
+                let inward = (-dir - tip.normal * (-dir).dot(&tip.normal)).normalize();
+                let geometry = EdgeGeometry::Flat {
+                    end: tip.point,
+                    inward,
+                    normal: tip.normal,
+                };
+                Some((geometry, half_width, 2.0 * half_length))
+            }
+            (None, _) => None,
+        };
+        sim.inspector.edge = edge.map(|(geometry, half_width, length)| {
+            let adhesion = AdhesionField::seeded(substrate.adhesion_energy, length, seed);
+            TapeEdge::new(geometry, half_width, length, substrate, adhesion)
+        });
         if let Some(t) = sim.scenario.held_tape {
             sim.hand.pinch();
             sim.gripper.closed = true;
@@ -243,6 +296,12 @@ impl Sim {
     /// removal length); `None` without strips on the skin.
     pub fn lifted_length(&self) -> Option<f64> {
         self.inspector.edge.as_ref().map(|e| e.lifted())
+    }
+
+    /// The tape end a nail can lift (the first strip's, or a roll's outer layer's), with
+    /// its true geometry; `None` without one. For evaluations: skills never see it.
+    pub fn tape_edge(&self) -> Option<&TapeEdge> {
+        self.inspector.edge.as_ref()
     }
 
     /// Every number that describes the world's state, for determinism checks.
@@ -319,13 +378,15 @@ impl Sim {
             normal_force: c.spring.norm(),
             velocity: self.hand_arm.state().tool_velocity,
         });
-        let peel = self
-            .inspector
-            .edge
-            .as_mut()
-            .map(|e| e.step(nail))
-            .unwrap_or_else(Vec3::zeros);
-        self.hand_arm.tape_force = pulls[0] + peel;
+        // Its resistance goes to the arm as damping, integrated implicitly.
+        self.hand_arm.peel_damping = match self.inspector.edge.as_mut() {
+            Some(e) => {
+                e.step(nail);
+                e.damping()
+            }
+            None => nalgebra::Matrix3::zeros(),
+        };
+        self.hand_arm.tape_force = pulls[0];
         self.gripper_arm.tape_force = pulls[1];
         self.hand_arm.tape_stiffness = stiff[0];
         self.gripper_arm.tape_stiffness = stiff[1];
@@ -376,7 +437,10 @@ impl Sim {
             let point = self.hand_contact.map(|c| c.point).unwrap_or(tip);
             // The sensor sits between arm and hand: it feels the skin on the fingertip and
             // the pull of a tape the hand holds.
-            let force = self.skin_force() + self.hand_arm.tape_force + Vec3::new(0.0, 0.0, -spike);
+            let force = self.skin_force()
+                + self.hand_arm.tape_force
+                + self.hand_arm.peel_force()
+                + Vec3::new(0.0, 0.0, -spike);
             self.ft.measure(now, sensor, force, point, noise);
         }
         self.ft.now = now;

@@ -300,13 +300,19 @@ fn kendall_peel_force_has_its_closed_form_limits() {
 }
 
 /// The hand's fingertip scratching across the free end of a strip on the lower leg: from
-/// 3 mm beyond the end, pressed down, 15 mm along the strip towards its middle.
-fn scratch(substrate: sim_hal::tape::SubstrateKind, press_n: f64, inward: bool) -> (f64, f64) {
+/// 3 mm beyond the end, pressed down, 15 mm along the strip towards its middle; the
+/// scenario's `seed` draws the adhesion along the strip.
+fn scratch(
+    substrate: sim_hal::tape::SubstrateKind,
+    press_n: f64,
+    inward: bool,
+    seed: u64,
+) -> (f64, f64) {
     use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Hal, Motion, Pose};
     use nalgebra::UnitQuaternion;
     use sim_hal::{Scenario, Sim, Site, TapeStrip};
     use std::time::Duration;
-    let mut s = Scenario::new(Site::LowerLeg, 3);
+    let mut s = Scenario::new(Site::LowerLeg, seed);
     s.substrate = substrate;
     s.tapes = vec![TapeStrip {
         along_mm: 0.0,
@@ -384,7 +390,7 @@ fn scratch(substrate: sim_hal::tape::SubstrateKind, press_n: f64, inward: bool) 
     let stroke = CartesianTrajectory::straight(
         here,
         to,
-        Duration::from_millis(1500),
+        Duration::from_millis(3000),
         Duration::from_millis(10),
     )
     .unwrap();
@@ -399,7 +405,7 @@ fn scratch(substrate: sim_hal::tape::SubstrateKind, press_n: f64, inward: bool) 
             trajectory: stroke,
             mode,
         },
-        4.0,
+        6.0,
     );
     (sim.lifted_length().unwrap(), sim.peak_skin_force())
 }
@@ -408,12 +414,17 @@ fn scratch(substrate: sim_hal::tape::SubstrateKind, press_n: f64, inward: bool) 
 fn a_fingertip_stroke_in_over_the_free_end_lifts_it_and_one_from_the_tape_side_does_not() {
     use sim_hal::tape::SubstrateKind;
     // 12 mm of commanded stroke past the end; under 500 N/m of impedance the friction and
-    // the peel front (≈ 2 N together) hold the fingertip some 4 mm behind its target.
-    let (erl, _) = scratch(SubstrateKind::Skin, 2.0, true);
-    assert!(erl > 0.005 && erl < 0.012, "ERL {erl}");
-    let (erl, _) = scratch(SubstrateKind::Skin, 2.0, false);
+    // the peel front hold the fingertip some millimetres behind its target. The residual
+    // asks for 3 N, of which under 2 N presses on the skin; the adhesion varies ±30 % along
+    // the strip, so at 2 N a patch holding 1.4 times the mean pulls the nail out within
+    // the first millimetres on some seeds.
+    for seed in 0..4 {
+        let (erl, _) = scratch(SubstrateKind::Skin, 3.0, true, seed);
+        assert!(erl > 0.005 && erl < 0.012, "seed {seed}: ERL {erl}");
+    }
+    let (erl, _) = scratch(SubstrateKind::Skin, 3.0, false, 3);
     assert_eq!(erl, 0.0);
     // Too light a press: the tape pulls the nail up and out of the edge.
-    let (erl, _) = scratch(SubstrateKind::Skin, 0.3, true);
+    let (erl, _) = scratch(SubstrateKind::Skin, 0.3, true, 3);
     assert!(erl < 0.002, "ERL {erl}");
 }

@@ -1,4 +1,5 @@
-//! Skin surfaces of the four wound sites, procedural or loaded from mesh files.
+//! Skin surfaces of the four wound sites, procedural or loaded from mesh files, and a
+//! tape roll on the table (`roll.rs`) that replaces them in the tape-detachment trials.
 //!
 //! Frame: the patient lies on a table whose top is the plane z = 0; x runs along the
 //! limb, the robot bases stand at y = ±0.35 m (see `crate::scene`). Every procedural
@@ -8,6 +9,7 @@ mod files;
 mod heel;
 mod hip;
 mod leg;
+mod roll;
 mod shapes;
 mod sole;
 
@@ -16,6 +18,7 @@ use hal::{SurfaceMesh, Vec3};
 use serde::{Deserialize, Serialize};
 
 pub use files::load_mesh;
+pub use roll::{END_ANGLE_DEG, TapeRoll};
 
 /// A wound site the simulator can model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]

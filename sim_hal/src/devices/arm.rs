@@ -79,6 +79,8 @@ pub struct SimArm {
     pub(crate) tape_force: Vec3,
     /// The tape span's stiffness against the tool, integrated implicitly like the skin's.
     pub(crate) tape_stiffness: Matrix3<f64>,
+    /// A tape edge's peel front against the nail, as damping (see tape/edge.rs).
+    pub(crate) peel_damping: Matrix3<f64>,
     /// Tool point to the surface of the pad that holds a tape, along tool z, m.
     pub(crate) pad: f64,
     stuck: u32,
@@ -105,10 +107,16 @@ impl SimArm {
             contact: None,
             tape_force: Vec3::zeros(),
             tape_stiffness: Matrix3::zeros(),
+            peel_damping: Matrix3::zeros(),
             pad: 0.0,
             stuck: 0,
             now: Duration::ZERO,
         }
+    }
+
+    /// The peel front's force on the tool at its current velocity, N.
+    pub(crate) fn peel_force(&self) -> Vec3 {
+        -(self.peel_damping * self.tool_velocity)
     }
 
     /// Tool pose, world frame.
@@ -216,7 +224,10 @@ impl SimArm {
             None => (Matrix3::zeros(), Vec3::zeros()),
         };
         // A held tape's span adds its stiffness like a spring to the target's.
-        let lhs = Matrix3::from_diagonal(&Vec3::from(d)) + c + (kd + self.tape_stiffness) * dt;
+        let lhs = Matrix3::from_diagonal(&Vec3::from(d))
+            + c
+            + self.peel_damping
+            + (kd + self.tape_stiffness) * dt;
         let rhs = (kd * (target.translation.vector - x) + fs + self.tape_force) * dt;
         let step = lhs.lu().solve(&rhs).unwrap_or_else(Vec3::zeros);
         let limit = MAX_SPEED * dt;
@@ -378,7 +389,7 @@ impl Arm for SimArm {
     fn external_force(&self) -> Option<Stamped<Vec3>> {
         Some(Stamped {
             stamp: self.now,
-            value: self.contact_force + self.tape_force,
+            value: self.contact_force + self.tape_force + self.peel_force(),
         })
     }
 

@@ -3,7 +3,8 @@
 //! Each pixel's ray (pinhole model) is cast against the true skin mesh; the hit distance
 //! along the optical axis is the depth. A pixel is `fingertip` when its ray passes within
 //! the fingertip sphere before it reaches the skin, and `tape` when its skin hit lies
-//! under one of the scenario's tape strips (a rectangle in the horizontal plane).
+//! under one of the scenario's tape strips ([`TapeRegion`]: a rectangle in the horizontal
+//! plane draped onto the skin, or a roll's outer layer from its free end).
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -11,30 +12,68 @@ use std::time::Duration;
 use hal::{Camera, CameraFrame, DepthImage, Health, Intrinsics, Mask, Pose, SurfaceMesh, Vec3};
 use parry3d_f64::query::{Ray, RayCast};
 
+use crate::tape::RollArc;
+
 /// A camera: where it is, what it sees.
 pub struct SimCamera {
     pub(crate) intrinsics: Intrinsics,
     pub(crate) pose: Pose,
     pub(crate) skin: Arc<SurfaceMesh>,
     pub(crate) fingertip: Option<(Vec3, f64)>,
-    pub(crate) tapes: Vec<Strip>,
+    pub(crate) tapes: Vec<TapeRegion>,
     pub(crate) now: Duration,
 }
 
-/// A tape rectangle: centre, unit direction of its length, half length, half width.
+/// Where a tape lies, as the segmentation labels it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Strip {
-    pub center: Vec3,
-    pub dir: Vec3,
-    pub half_length: f64,
-    pub half_width: f64,
+pub(crate) enum TapeRegion {
+    /// A rectangle in the horizontal plane, draped onto the skin below it: centre, unit
+    /// direction of its length (horizontal), half length, half width.
+    Flat {
+        center: Vec3,
+        dir: Vec3,
+        half_length: f64,
+        half_width: f64,
+    },
+    /// A roll's outer layer from its free end along `length` of arc, `half_width` to each
+    /// side of the middle of the roll's width.
+    Arc {
+        arc: RollArc,
+        length: f64,
+        half_width: f64,
+    },
 }
 
-impl Strip {
-    fn covers(&self, p: &Vec3) -> bool {
-        let d = p - self.center;
-        let across = Vec3::new(-self.dir.y, self.dir.x, 0.0);
-        d.dot(&self.dir).abs() <= self.half_length && d.dot(&across).abs() <= self.half_width
+/// A roll's surface hit lies within this of the outer layer's radius, m: the facets of
+/// the mesh sit inside the true circle by far less; the roll's flat sides, further in, are
+/// not tape.
+const ON_LAYER: f64 = 0.0005;
+
+impl TapeRegion {
+    /// Whether the surface point `p` is tape.
+    pub(crate) fn covers(&self, p: &Vec3) -> bool {
+        match self {
+            TapeRegion::Flat {
+                center,
+                dir,
+                half_length,
+                half_width,
+            } => {
+                let d = p - center;
+                let across = Vec3::new(-dir.y, dir.x, 0.0);
+                d.dot(dir).abs() <= *half_length && d.dot(&across).abs() <= *half_width
+            }
+            TapeRegion::Arc {
+                arc,
+                length,
+                half_width,
+            } => {
+                let lateral = (p - arc.axis_point).dot(&arc.axis);
+                lateral.abs() <= *half_width
+                    && (arc.distance_from_axis(p) - arc.radius).abs() <= ON_LAYER
+                    && arc.arc_into(p) <= *length
+            }
+        }
     }
 }
 

@@ -1,5 +1,6 @@
 //! Simulated tape on the true skin: strips placed by two grips (below), and a strip's
-//! end lifted by a nail (`edge.rs`, for tape initial detachment).
+//! end lifted by a nail (`edge.rs`, for tape initial detachment), on skin or round a roll
+//! (`geometry.rs`), with an adhesion energy that varies along the tape (`adhesion.rs`).
 //!
 //! A strip is a chain of 1 mm elements between the two grips. Nothing sticks in the air:
 //! the part between the stuck elements and a grip is a *free span*, straight from its
@@ -28,11 +29,17 @@
 //! presses released or bridged tape under its patch onto the skin ([`SimTape::press`]).
 //! Materials and their sources are in [`TapeMaterial`]; the metrics in `report.rs`.
 
+mod adhesion;
 mod edge;
+mod geometry;
 mod material;
 mod report;
 mod strip;
 
+pub use adhesion::{
+    AdhesionField, CORRELATION_LENGTH, NODE_SPACING, SIGMA, STREAM as ADHESION_STREAM,
+};
 pub use edge::{NailContact, Substrate, SubstrateKind, TapeEdge};
+pub use geometry::{EdgeGeometry, Local, RollArc};
 pub use material::{HeldTape, TapeMaterial};
 pub use strip::{ElementState, End, SimTape};
