@@ -34,6 +34,7 @@ pub fn register(registry: &mut Registry<Robot>) -> Result<(), RegistryError> {
     tape::press_along_tape::register(registry)?;
     tape::strip_slot::register(registry)?;
     detach::align_fingertip::register(registry)?;
+    detach::scratch_tape_edge::register(registry)?;
     Ok(())
 }
 

@@ -4,12 +4,14 @@
 //!
 //! 1. The hand moves its fingertip `height` above `near` (a rough guess of where the end
 //!    is, e.g. from the wound and the dressing layout), pointing down.
-//! 2. The wrist camera's tape mask is thinned to the tape's centre line, ordered from the
-//!    end nearest `near`'s pixel, and back-projected with the depth image: the end point E
-//!    and the direction u into the tape; the skin normal n comes from the depth around E.
+//! 2. In the wrist camera's tape mask, the end line nearest `near`'s pixel is found
+//!    ([`super::end_line`]: it works for a long strip and for a tape roll's near-square top
+//!    alike) and back-projected with the depth image: the end point E, and the direction
+//!    u into the tape from E to a point 5 px across the line; the skin normal n comes from
+//!    the depth around E.
 //! 3. The fingertip moves over the landing point L = E − u·standoff (on the bare skin just
-//!    beyond the end), tool z along −n and x along u, and comes down along −n with a
-//!    guarded move until it feels `contact_force`.
+//!    beyond the end), tool z along −n and x along ±u (whichever turns the wrist less),
+//!    and comes down along −n with a guarded move until it feels `contact_force`.
 //!
 //! Outputs: the contact point, u, the estimated end E, and the alignment error |C − L|
 //! between where the pad touched and where it aimed (the depth estimate's error along n,
@@ -29,9 +31,9 @@ use hal::{
 };
 use nalgebra::{Rotation3, UnitQuaternion};
 
-use super::backproject::{back_project_polyline, depth_at};
+use super::backproject::depth_at;
+use super::end_line::end_line;
 use super::polyline::Pixel;
-use super::skeleton::{SkeletonConfig, tape_polyline};
 use crate::Robot;
 use crate::fail::{self, check_literal, point, positive_force, read};
 use crate::motion::reach::check_path;
@@ -45,8 +47,8 @@ const SPEED: f64 = 0.05;
 const APPROACH_SPEED: f64 = 0.01;
 /// Height of the pre-contact pose above the landing point, m.
 const CLEARANCE: f64 = 0.02;
-/// How far along the centre line the tape's direction is measured, m.
-const DIRECTION_SPAN: f64 = 0.008;
+/// How far into the tape, across its end line, its direction is measured, px.
+const DIRECTION_PX: u32 = 5;
 /// Pixel offset of the depth samples the skin normal is fitted to.
 const NORMAL_PX: f64 = 3.0;
 
@@ -124,15 +126,28 @@ fn move_hand(cx: &mut Ctx<'_, Robot>, to: Pose) -> Result<(), Failure> {
 }
 
 /// The tool pose with its pad at `pad_point` (plus `lift` along `normal`), z into the skin
-/// and x along `inward`.
-fn pad_pose(pad_point: Vec3, normal: Vec3, inward: Vec3, pad: f64, lift: f64) -> Pose {
+/// and x along the tape (`inward` or its opposite, whichever is the smaller turn from
+/// `current`: a half turn of the wrist for nothing could exceed the joints' speed).
+fn pad_pose(
+    pad_point: Vec3,
+    normal: Vec3,
+    inward: Vec3,
+    pad: f64,
+    lift: f64,
+    current: &UnitQuaternion<f64>,
+) -> Pose {
     let z = -normal;
-    let x = (inward - z * inward.dot(&z)).normalize();
-    let r = Rotation3::from_basis_unchecked(&[x, z.cross(&x), z]);
-    Pose::from_parts(
-        (pad_point + normal * (pad + lift)).into(),
-        UnitQuaternion::from_rotation_matrix(&r),
-    )
+    let along = (inward - z * inward.dot(&z)).normalize();
+    let orient = |x: Vec3| {
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_basis_unchecked(&[x, z.cross(&x), z]))
+    };
+    let (a, b) = (orient(along), orient(-along));
+    let r = if current.angle_to(&a) <= current.angle_to(&b) {
+        a
+    } else {
+        b
+    };
+    Pose::from_parts((pad_point + normal * (pad + lift)).into(), r)
 }
 
 impl AlignFingertip {
@@ -144,40 +159,56 @@ impl AlignFingertip {
             .frame()
             .ok_or_else(|| Failure::new("no_tape", "the wrist camera has no frame"))?;
         let none = |why: String| Failure::new("no_tape", why);
-        let config = SkeletonConfig {
-            min_mask_px: 20,
-            majority_passes: 1,
-            max_hole_px: 4,
-            min_spur_px: 4,
-            trim_ends_px: 3.0,
-            extend_ends: true,
-            spacing_px: Some(1.0),
-        };
-        let skeleton = tape_polyline(&frame.tape, &config)
-            .map_err(|e| none(format!("no tape in the wrist camera's view: {e}")))?;
         let near_px = k
             .project(&(pose.inverse() * nalgebra::Point3::from(near)).coords)
             .map(|(u, v)| Pixel::new(u, v))
             .unwrap_or(Pixel::new(k.cx, k.cy));
-        let line = skeleton.polyline.oriented_from(&near_px);
-        let world = back_project_polyline(&line, &frame.depth, &k, &pose)
-            .map_err(|e| none(format!("cannot place the tape in 3-D: {e}")))?;
-        let end = *world
-            .points
-            .first()
-            .ok_or_else(|| none("no depth under the tape's centre line".into()))?;
-        let ahead = world
-            .points
+        let line = end_line(&frame.tape, &near_px).map_err(none)?;
+        let at_px = |p: Pixel| {
+            depth_at(&frame.depth, p)
+                .map(|z| pose * nalgebra::Point3::from(k.back_project(p.u, p.v, z)))
+                .map(|p| p.coords)
+        };
+        // The tape's middle line from its side edges in 3-D, a row at a time from the end
+        // in: seen at a slant, neither the image's middle of a row nor the normal of the end
+        // line in the image is the tape's (the near half looks wider, and the end line is
+        // not square to the tape's sides), and a mid-chord lies under a curved surface, so
+        // the middles are put back on the surface through their pixels' depth.
+        let middles: Vec<Vec3> = line
+            .sides
             .iter()
-            .find(|p| (*p - end).norm() >= DIRECTION_SPAN)
-            .or(world.points.last())
-            .copied()
-            .unwrap_or(end);
+            .filter_map(|(a, b)| Some((at_px(*a)? + at_px(*b)?) / 2.0))
+            .collect();
+        let to_px = |p: Vec3| {
+            k.project(&(pose.inverse() * nalgebra::Point3::from(p)).coords)
+                .map(|(u, v)| Pixel::new(u, v))
+        };
+        let (end_px, ahead_px) = match (middles.first(), middles.last()) {
+            (Some(first), Some(last)) if middles.len() >= 2 => {
+                let half_row = (middles[1] - middles[0]).norm() / 2.0;
+                let d = (last - first).try_normalize(1e-9).unwrap_or_default();
+                (to_px(first - d * half_row), to_px(*last))
+            }
+            _ => (None, None),
+        };
+        let inside =
+            |d: f64| Pixel::new(line.mid.u + line.into.0 * d, line.mid.v + line.into.1 * d);
+        let end_px = end_px.unwrap_or(line.mid);
+        let end = at_px(end_px)
+            .or_else(|| at_px(inside(0.5)))
+            .ok_or_else(|| none("no depth under the tape's end".into()))?;
+        let ahead = ahead_px
+            .and_then(at_px)
+            .or_else(|| {
+                (1..=DIRECTION_PX)
+                    .rev()
+                    .find_map(|d| at_px(inside(d as f64)))
+            })
+            .ok_or_else(|| none("no depth on the tape beyond its end".into()))?;
         let along = (ahead - end)
             .try_normalize(1e-6)
             .ok_or_else(|| none("the tape in view is too short to tell its direction".into()))?;
         // The skin normal from the depth around the end's pixel.
-        let end_px = line.start().unwrap_or(near_px);
         let at = |du: f64, dv: f64| {
             let p = Pixel::new(end_px.u + du, end_px.v + dv);
             depth_at(&frame.depth, p)
@@ -231,7 +262,9 @@ impl AlignFingertip {
                 let standoff = read(cx, &self.standoff_mm, standoff)?;
                 let (end, inward, normal) = self.locate(cx, near)?;
                 let landing = end - inward * standoff;
-                move_hand(cx, pad_pose(landing, normal, inward, pad, CLEARANCE))?;
+                let current = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
+                let pose = pad_pose(landing, normal, inward, pad, CLEARANCE, &current.rotation);
+                move_hand(cx, pose)?;
                 Ok(Some(Phase::Over {
                     landing,
                     inward,

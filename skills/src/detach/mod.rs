@@ -17,12 +17,16 @@
 
 pub mod align_fingertip;
 pub mod backproject;
+pub mod centre_line;
 mod clean;
+pub mod end_line;
 mod ends;
 pub mod ensemble;
 mod grid;
 mod pixel_graph;
 pub mod polyline;
+pub mod scratch;
+pub mod scratch_tape_edge;
 pub mod skeleton;
 
 pub use backproject::{BackProjectError, WorldPolyline, back_project_polyline, depth_at};
