@@ -14,6 +14,7 @@ pub mod eval;
 pub mod progress;
 mod registry;
 pub mod runner;
+pub mod tid;
 pub mod world;
 
 pub use error::CliError;

@@ -98,6 +98,11 @@ impl SimRobot {
     pub fn scenario(&self) -> &Scenario {
         self.safe.inner().scenario()
     }
+
+    /// The simulator itself (for tests and evaluations that check the truth).
+    pub fn sim(&self) -> &Sim {
+        self.safe.inner()
+    }
 }
 
 impl<H: Backend> Watched<H> {

@@ -29,6 +29,9 @@ enum Evaluation {
     /// Tape placement, the paper's Table II: coverage and maximum removal force (mean ±
     /// std) per site and strategy. Exits with 1 when a trial could not run at all.
     Placement(PlacementArgs),
+    /// Tape initial detachment, the paper's Table I: effective removal length and force
+    /// (mean ± std) per scenario and policy, and ERL after each attempt.
+    Tid(super::eval_tid::TidArgs),
 }
 
 /// Arguments of `redress eval placement`.
@@ -91,11 +94,12 @@ impl clap::ValueEnum for Strategy {
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     match &args.command {
         Evaluation::Placement(a) => placement(a, io),
+        Evaluation::Tid(a) => super::eval_tid::tid(a, io),
     }
 }
 
 /// The first value that occurs twice in `items`.
-fn duplicate<T: PartialEq>(items: &[T]) -> Option<&T> {
+pub(super) fn duplicate<T: PartialEq>(items: &[T]) -> Option<&T> {
     items
         .iter()
         .enumerate()
@@ -124,15 +128,13 @@ fn placement(args: &PlacementArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
         trials: args.trials,
         seed: args.seed,
     };
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, NonZero::get));
+    let jobs = jobs(args.jobs);
     // Before the trials: a directory that cannot be made should not cost a whole run.
     if let Err(e) = fs::create_dir_all(&args.out) {
         writeln!(io.err, "error: cannot create {}: {e}", args.out.display())?;
         return Ok(Exit::Invalid);
     }
-    let bar = progress_bar(plan.len() as u64, args.quiet);
+    let bar = progress_bar(plan.len() as u64, args.quiet, "trials");
     let records = run_trials(&plan.specs(), jobs, || bar.inc(1), placement_trial);
     bar.finish_and_clear();
     let records = match records {
@@ -144,35 +146,56 @@ fn placement(args: &PlacementArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
     };
     let cells = cells(&plan, &records);
     write_report(io.out, &plan, &cells)?;
-    // The CSV first: it holds every measurement, and the chart could still fail.
     let csv_path = args.out.join("placement.csv");
-    if let Err(e) = write_file(&csv_path, |w| write_csv(w, &records)) {
-        writeln!(io.err, "error: cannot write {}: {e}", csv_path.display())?;
-        return Ok(Exit::Invalid);
-    }
     let svg_path = args.out.join("placement.svg");
-    let svg = match placement_svg(&plan, &cells) {
-        Ok(svg) => svg,
-        Err(e) => {
-            writeln!(io.err, "error: {e}")?;
-            return Ok(Exit::Failure);
-        }
-    };
-    if let Err(e) = fs::write(&svg_path, svg) {
-        writeln!(io.err, "error: cannot write {}: {e}", svg_path.display())?;
-        return Ok(Exit::Invalid);
+    if let Some(exit) = save(
+        io,
+        &csv_path,
+        |w| write_csv(w, &records),
+        &svg_path,
+        placement_svg(&plan, &cells),
+    )? {
+        return Ok(exit);
     }
-    writeln!(
-        io.out,
-        "written: {} {}",
-        csv_path.display(),
-        svg_path.display()
-    )?;
     Ok(if report_errors(&records, io)? {
         Exit::Failure
     } else {
         Exit::Success
     })
+}
+
+/// Write an evaluation's CSV, then its chart, and say where they are; the exit code when
+/// one could not be written. The CSV goes first: it holds every measurement, and the
+/// chart could still fail.
+pub(super) fn save(
+    io: &mut Io<'_>,
+    csv: &Path,
+    write_csv: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    svg: &Path,
+    chart: Result<String, crate::eval::plot::PlotError>,
+) -> Result<Option<Exit>, CliError> {
+    if let Err(e) = write_file(csv, write_csv) {
+        writeln!(io.err, "error: cannot write {}: {e}", csv.display())?;
+        return Ok(Some(Exit::Invalid));
+    }
+    let text = match chart {
+        Ok(text) => text,
+        Err(e) => {
+            writeln!(io.err, "error: {e}")?;
+            return Ok(Some(Exit::Failure));
+        }
+    };
+    if let Err(e) = fs::write(svg, text) {
+        writeln!(io.err, "error: cannot write {}: {e}", svg.display())?;
+        return Ok(Some(Exit::Invalid));
+    }
+    writeln!(io.out, "written: {} {}", csv.display(), svg.display())?;
+    Ok(None)
+}
+
+/// Worker threads: `--jobs`, or one per CPU.
+pub(super) fn jobs(arg: Option<usize>) -> usize {
+    arg.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, NonZero::get))
 }
 
 fn write_file(
@@ -186,15 +209,15 @@ fn write_file(
 
 /// One progress bar on stderr, or a hidden one with `--quiet` or when stderr is no
 /// terminal (a log file would fill with redraws).
-fn progress_bar(trials: u64, quiet: bool) -> ProgressBar {
+pub(super) fn progress_bar(total: u64, quiet: bool, unit: &str) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
-    let style = ProgressStyle::with_template(
-        "{elapsed_precise} [{wide_bar}] {pos}/{len} trials, eta {eta}",
-    )
+    let style = ProgressStyle::with_template(&format!(
+        "{{elapsed_precise}} [{{wide_bar}}] {{pos}}/{{len}} {unit}, eta {{eta}}"
+    ))
     .unwrap_or_else(|_| ProgressStyle::default_bar());
-    ProgressBar::with_draw_target(Some(trials), ProgressDrawTarget::stderr()).with_style(style)
+    ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr()).with_style(style)
 }
 
 /// Say on stderr which trials produced no result, one line per distinct reason (a

@@ -1,10 +1,13 @@
 //! The `redress` command line: argument definitions and dispatch, one module per subcommand.
 
+mod demos;
 mod eval;
+mod eval_tid;
 mod graph;
 mod nodes;
 mod plan;
 mod run;
+mod train;
 mod validate;
 
 use std::ffi::OsString;
@@ -41,6 +44,10 @@ enum Command {
     Plan(plan::Args),
     /// Run batches of simulated trials and report them as the paper's tables.
     Eval(eval::Args),
+    /// Record demonstrations for the learned policies.
+    Demos(demos::Args),
+    /// Train a learned policy from demonstrations.
+    Train(train::Args),
 }
 
 /// Output for people or for tools, as `--format` of `nodes` and `validate`.
@@ -139,6 +146,8 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Run(a) => run::run(&a, io),
         Command::Plan(a) => plan::run(&a, io),
         Command::Eval(a) => eval::run(&a, io),
+        Command::Demos(a) => demos::run(&a, io),
+        Command::Train(a) => train::run(&a, io),
     }
 }
 

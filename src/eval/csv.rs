@@ -71,7 +71,7 @@ pub fn write_csv(w: &mut dyn Write, records: &[TrialRecord]) -> io::Result<()> {
 
 /// `field` quoted as RFC 4180 asks: in double quotes, with its quotes doubled, when it
 /// holds a comma, a quote or a line break; as it is otherwise.
-fn quote(field: &str) -> String {
+pub(crate) fn quote(field: &str) -> String {
     if field.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", field.replace('"', "\"\""))
     } else {

@@ -16,22 +16,31 @@ use super::trial::Strategy;
 #[error("cannot draw the chart: {0}")]
 pub struct PlotError(String);
 
+impl PlotError {
+    /// An error drawing a chart, in words.
+    pub fn new(why: String) -> Self {
+        PlotError(why)
+    }
+}
+
 const WIDTH: u32 = 960;
 const PANEL_HEIGHT: u32 = 340;
 const HEADER_HEIGHT: u32 = 64;
 /// Share of a site's slot taken by its bars; the rest separates the groups.
 const GROUP_SPAN: f64 = 0.8;
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// Font sizes as plotters takes them: its SVG backend writes 1/1.24 of the size asked.
-const TITLE_SIZE: f64 = 24.0;
-const LABEL_SIZE: f64 = 18.0;
+pub(crate) const TITLE_SIZE: f64 = 24.0;
+pub(crate) const LABEL_SIZE: f64 = 18.0;
 
 /// The Okabe–Ito palette: told apart with the common colour-vision deficiencies.
-const PALETTE: [RGBColor; 4] = [
+pub(crate) const PALETTE: [RGBColor; 6] = [
     RGBColor(0, 114, 178),
     RGBColor(230, 159, 0),
     RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
+    RGBColor(213, 94, 0),
+    RGBColor(86, 180, 233),
 ];
 
 /// A strategy's colour, fixed per strategy so that charts of different runs agree.
