@@ -177,6 +177,9 @@ impl<H: Backend> Hal for Watched<H> {
     fn tape_inspector(&mut self) -> Result<&mut dyn hal::TapeInspector, HalError> {
         self.safe.tape_inspector()
     }
+    fn cutter(&mut self) -> Result<&mut dyn hal::Cutter, HalError> {
+        self.safe.cutter()
+    }
     fn clock(&self) -> &dyn Clock {
         self.safe.clock()
     }

@@ -3,7 +3,7 @@
 use std::time::Duration;
 
 use crate::device::{
-    Arm, Camera, Clock, ForceTorque, Gripper, Hand, SurfaceScanner, TapeInspector,
+    Arm, Camera, Clock, Cutter, ForceTorque, Gripper, Hand, SurfaceScanner, TapeInspector,
 };
 use crate::error::HalError;
 
@@ -38,6 +38,10 @@ pub trait Hal: Send {
     /// The gripper of the gripper arm.
     fn gripper(&mut self) -> Result<&mut dyn Gripper, HalError> {
         Err(HalError::MissingDevice("gripper"))
+    }
+    /// The tape dispenser's cutter.
+    fn cutter(&mut self) -> Result<&mut dyn Cutter, HalError> {
+        Err(HalError::MissingDevice("cutter"))
     }
     /// The tape inspection (coverage, wrinkles, removal force of placed strips).
     fn tape_inspector(&mut self) -> Result<&mut dyn TapeInspector, HalError> {

@@ -19,8 +19,9 @@ pub mod types;
 
 pub use bundle::{ArmId, CameraId, Hal};
 pub use device::{
-    Arm, ArmCommand, ArmState, Camera, Clock, ControlMode, Finger, ForceTorque, Gripper, Hand,
-    Health, Motion, StopReason, StripReport, SurfaceScanner, TapeInspector, panda_limits,
+    Arm, ArmCommand, ArmState, Camera, Clock, ControlMode, Cutter, DressingReport, Finger,
+    ForceTorque, GauzeReport, Gripper, Hand, Health, Motion, StopReason, StripReport,
+    SurfaceScanner, TapeInspector, panda_limits,
 };
 pub use error::HalError;
 pub use kinematics::{

@@ -9,6 +9,7 @@
 //!     tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45, damping: 60.0, friction: 0.5),
 //!     noise: (ft_force_n: 0.05, ft_torque_nm: 0.002, scan_mm: 0.5),
 //!     tapes: [(length_mm: 120.0, width_mm: 25.0, angle_deg: 0.0)],   // around the wound
+//!     gauze: Some((length_mm: 50.0, centre_mm: Some(60.0))),  // under tapes[0]
 //!     held_tape: Some((length_mm: 150.0, width_mm: 25.0)),  // a fresh strip between the grips
 //!     substrate: Skin,         // Skin | Phantom | Roll: what `tapes` stick to
 //!     roll: None,              // Some((radius_mm: 20.0)): a tape roll instead of the skin
@@ -24,6 +25,14 @@
 //! an error), and `substrate: Roll` needs a roll. The roll's outer layer is the only
 //! strip: `tapes` and `mesh` cannot be combined with a roll (a located error). The site
 //! still sets the reference position and the body region's force limits.
+//!
+//! With `gauze: Some((length_mm: 50.0, centre_mm: Some(60.0)))` the first strip of `tapes`
+//! is a dressing: a gauze `length_mm` long (default 50 mm) lies under it across its width,
+//! its centre `centre_mm` along the tape from the tape's free end (the end a nail lifts;
+//! `centre_mm` left out or `None`: the tape's middle). The tape is stuck to the gauze there
+//! and the gauze is not stuck to the skin, so peeling the tape meets no adhesion over it and
+//! the gauze comes off with the tape (`tape/dressing.rs`). The gauze must lie under the
+//! tape, between its ends; without `tapes`, or with a roll, a gauze is an error.
 
 use std::path::{Path, PathBuf};
 
@@ -80,6 +89,41 @@ pub struct TapeStrip {
     pub angle_deg: f64,
 }
 
+/// A gauze pad under the first strip of `tapes`, across its width (the dressing a hand
+/// peels off: `tape/dressing.rs`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gauze {
+    /// Length along the tape, mm (default 50 mm, a common wound pad's size).
+    #[serde(default = "gauze_length")]
+    pub length_mm: f64,
+    /// Distance of its centre from the tape's free end along the tape, mm; `None`: the
+    /// tape's middle.
+    #[serde(default)]
+    pub centre_mm: Option<f64>,
+}
+
+fn gauze_length() -> f64 {
+    50.0
+}
+
+impl Default for Gauze {
+    fn default() -> Self {
+        Gauze {
+            length_mm: gauze_length(),
+            centre_mm: None,
+        }
+    }
+}
+
+impl Gauze {
+    /// Where it lies along a tape `tape_length_mm` long: from and to, mm from the free end.
+    pub fn span_mm(&self, tape_length_mm: f64) -> (f64, f64) {
+        let centre = self.centre_mm.unwrap_or(0.5 * tape_length_mm);
+        (centre - 0.5 * self.length_mm, centre + 0.5 * self.length_mm)
+    }
+}
+
 /// A fault injected at a time (seconds of simulated time).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Fault {
@@ -126,6 +170,10 @@ pub struct Scenario {
     /// Tape strips on the skin (seen in the cameras' tape masks).
     #[serde(default)]
     pub tapes: Vec<TapeStrip>,
+    /// A gauze under the first strip of `tapes`, which makes it a dressing (see the module
+    /// doc).
+    #[serde(default)]
+    pub gauze: Option<Gauze>,
     /// Injected faults.
     #[serde(default)]
     pub faults: Vec<Fault>,
@@ -164,6 +212,7 @@ impl Scenario {
             tissue: Tissue::default(),
             noise: Noise::default(),
             tapes: Vec::new(),
+            gauze: None,
             faults: Vec::new(),
             held_tape: None,
             substrate: SubstrateKind::Skin,
@@ -224,7 +273,7 @@ impl Scenario {
             message: e.code.to_string(),
         })?;
         s.check().map_err(|(field, message)| {
-            let (line, column) = locate(text, field);
+            let (line, column) = locate_field(text, field);
             SimError::Scenario {
                 path: name.to_string(),
                 line,
@@ -275,6 +324,7 @@ impl Scenario {
                 ));
             }
         }
+        self.check_gauze()?;
         if let Some(h) = &self.held_tape
             && !(h.length_mm.is_finite()
                 && h.width_mm.is_finite()
@@ -302,7 +352,73 @@ impl Scenario {
     }
 }
 
+/// Where `field` is written in `text`: a dotted name's last component found after its
+/// first (`gauze.length_mm` in the gauze, not in a tape before it), else as
+/// [`hal::text::locate`] finds it.
+fn locate_field(text: &str, field: &str) -> (usize, usize) {
+    let (Some((parent, _)), Some(key)) = (field.split_once('.'), field.rsplit('.').next()) else {
+        return locate(text, field);
+    };
+    let Some(at) = text
+        .find(parent)
+        .and_then(|p| text[p..].find(key).map(|k| p + k))
+    else {
+        return locate(text, field);
+    };
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
 impl Scenario {
+    /// The gauze's size and that it lies under the first strip, between its ends.
+    fn check_gauze(&self) -> Result<(), (&'static str, String)> {
+        let Some(g) = &self.gauze else {
+            return Ok(());
+        };
+        if !(g.length_mm.is_finite() && g.length_mm > 0.0) {
+            return Err((
+                "gauze.length_mm",
+                format!(
+                    "gauze.length_mm must be a positive length, found {}",
+                    g.length_mm
+                ),
+            ));
+        }
+        if let Some(c) = g.centre_mm
+            && !c.is_finite()
+        {
+            return Err((
+                "gauze.centre_mm",
+                format!("gauze.centre_mm must be a number, found {c}"),
+            ));
+        }
+        let Some(tape) = self.tapes.first() else {
+            return Err((
+                "gauze",
+                "a gauze lies under the first strip of `tapes`: add one (a roll has none)".into(),
+            ));
+        };
+        let (from, to) = g.span_mm(tape.length_mm);
+        if from < 0.0 || to > tape.length_mm {
+            let field = if g.centre_mm.is_some() {
+                "gauze.centre_mm"
+            } else {
+                "gauze.length_mm"
+            };
+            return Err((
+                field,
+                format!(
+                    "the gauze must lie under the tape: it runs {from}–{to} mm from the tape's \
+                     free end, the tape is {} mm long",
+                    tape.length_mm
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The roll's sizes and what cannot go with a roll.
     pub(crate) fn check_roll(&self) -> Result<(), (&'static str, String)> {
         let Some(roll) = &self.roll else {
@@ -431,6 +547,61 @@ mod tests {
             "built in code too"
         );
         assert_eq!(Scenario::roll(Site::Hip, 25.0, 2).validate("code"), Ok(()));
+    }
+
+    #[test]
+    fn a_gauze_parses_with_its_defaults_and_must_lie_under_the_tape() {
+        let tape = "tapes: [(length_mm: 120.0, width_mm: 25.0)]";
+        let s = Scenario::parse(
+            "s.ron",
+            &format!("Scenario(site: LowerLeg, {tape}, gauze: Some(()))"),
+        )
+        .unwrap();
+        let g = s.gauze.unwrap();
+        assert_eq!((g.length_mm, g.centre_mm), (50.0, None));
+        assert_eq!(g.span_mm(120.0), (35.0, 85.0), "the tape's middle");
+        let s = Scenario::parse(
+            "s.ron",
+            &format!("Scenario(site: LowerLeg, {tape}, gauze: Some((length_mm: 30.0, centre_mm: Some(20.0))))"),
+        )
+        .unwrap();
+        assert_eq!(s.gauze.unwrap().span_mm(120.0), (5.0, 35.0));
+        assert_eq!(Scenario::new(Site::Hip, 0).gauze, None, "none by default");
+        let e = error(&format!(
+            "Scenario(site: LowerLeg, {tape},\n  gauze: Some((length_mm: -5.0)))"
+        ));
+        assert!(
+            e.starts_with("s.ron:2:16: gauze.length_mm must be a positive length"),
+            "{e}"
+        );
+        let e = error(&format!(
+            "Scenario(site: LowerLeg, {tape},\n  gauze: Some((centre_mm: Some(10.0))))"
+        ));
+        assert!(
+            e.starts_with("s.ron:2:16: the gauze must lie under the tape: it runs -15–35 mm"),
+            "{e}"
+        );
+        let e = error(&format!(
+            "Scenario(site: LowerLeg, {tape}, gauze: Some((length_mm: 130.0)))"
+        ));
+        assert!(e.contains("the gauze must lie under the tape"), "{e}");
+        let e = error("Scenario(site: LowerLeg,\n gauze: Some(()))");
+        assert!(
+            e.starts_with("s.ron:2:2: a gauze lies under the first strip"),
+            "{e}"
+        );
+        let e = error(&format!(
+            "Scenario(site: LowerLeg, {tape}, gauze: Some((width_mm: 3.0)))"
+        ));
+        assert!(e.contains("width_mm"), "unknown fields are refused: {e}");
+        let mut code = Scenario::new(Site::LowerLeg, 0);
+        code.gauze = Some(Gauze::default());
+        assert!(
+            code.validate("code")
+                .unwrap_err()
+                .to_string()
+                .contains("a gauze lies under")
+        );
     }
 
     /// The error's text for a scenario, which must not parse.

@@ -22,13 +22,13 @@ use crate::devices::arm::SimArm;
 use crate::devices::camera::{SimCamera, TapeRegion};
 use crate::devices::force_torque::SimForceTorque;
 use crate::devices::gripper::SimGripper;
-use crate::devices::hand::SimHand;
+use crate::devices::hand::{Grip, SimHand};
 use crate::devices::inspector::SimInspector;
 use crate::devices::scanner::SimScanner;
 use crate::error::SimError;
 use crate::scenario::{Fault, Scenario};
 use crate::tape::{
-    ADHESION_STREAM, AdhesionField, EdgeGeometry, End, NailContact, SimTape, Substrate,
+    ADHESION_STREAM, AdhesionField, Dressing, EdgeGeometry, End, NailContact, SimTape, Substrate,
     SubstrateKind, TapeEdge, TapeMaterial,
 };
 
@@ -247,8 +247,25 @@ impl Sim {
         };
         sim.inspector.edge = edge.map(|(geometry, half_width, length)| {
             let adhesion = AdhesionField::seeded(substrate.adhesion_energy, length, seed);
-            TapeEdge::new(geometry, half_width, length, substrate, adhesion)
+            let edge = TapeEdge::new(geometry, half_width, length, substrate, adhesion);
+            // A gauze under the strip (`Scenario::gauze`, checked to lie under it).
+            match (sim.scenario.gauze, sim.scenario.tapes.first()) {
+                (Some(g), Some(t)) if roll.is_none() => {
+                    let (from, to) = g.span_mm(t.length_mm);
+                    edge.with_gauze(from * 1e-3, to * 1e-3)
+                }
+                _ => edge,
+            }
         });
+        // A strip on the skin (not a roll's outer layer) is a dressing the hand can peel
+        // off by its lifted end, its tape Micropore's E·h (`tape/dressing.rs`).
+        if roll.is_none()
+            && let Some(e) = &sim.inspector.edge
+        {
+            let m = TapeMaterial::default();
+            sim.inspector.dressing =
+                Some(Dressing::new(2.0 * e.half_width(), m.membrane_stiffness()));
+        }
         if let Some(t) = sim.scenario.held_tape {
             sim.hand.pinch();
             sim.gripper.closed = true;
@@ -283,13 +300,47 @@ impl Sim {
             .unwrap_or_else(Vec3::zeros)
     }
 
-    /// Largest true force on the skin now, N: of either arm's tool, or of a held strip's
-    /// tension pulling it onto the skin, whichever is largest.
+    /// Largest true force on the skin now, N: of either arm's tool, of a held strip's
+    /// tension pulling it onto the skin, or of a peeled dressing's front pulling it out,
+    /// whichever is largest.
     pub fn peak_skin_force(&self) -> f64 {
         self.skin_force()
             .norm()
             .max(self.gripper_arm.contact_force.norm())
             .max(self.tape_load)
+            .max(self.peel_skin_load())
+    }
+
+    /// The dressing the hand peels off by its lifted end (the first strip on the skin), with
+    /// its flap's state; `None` without one (no strip, or a roll). For evaluations.
+    pub fn dressing(&self) -> Option<&Dressing> {
+        self.inspector.dressing.as_ref()
+    }
+
+    /// Whether the hand's pinch holds the dressing's lifted flap.
+    pub fn flap_held(&self) -> bool {
+        self.hand.holds_flap()
+    }
+
+    /// Tension of the held flap at the last step, N (0 when nothing is held or pulls).
+    pub fn peel_tension(&self) -> f64 {
+        self.dressing().map_or(0.0, |d| d.tension())
+    }
+
+    /// The peel front's pull on the skin along its normal at the last step, N.
+    pub fn peel_skin_load(&self) -> f64 {
+        self.dressing().map_or(0.0, |d| d.skin_load())
+    }
+
+    /// The peel angle at the last step, rad (180° back over the tape, 90° straight up);
+    /// `None` when the flap does not pull (not held, slack, or the tape off the skin).
+    pub fn peel_angle(&self) -> Option<f64> {
+        self.dressing().and_then(|d| d.angle())
+    }
+
+    /// The pinch point the hand grasps with: the index pad, world frame.
+    pub fn pinch_point(&self) -> Vec3 {
+        self.hand.pinch_point(self.hand_arm.pad)
     }
 
     /// How far the first strip's free end is lifted from the skin, m (the paper's effective
@@ -318,6 +369,7 @@ impl Sim {
             out.extend(tape.positions().iter().flat_map(|p| p.iter().copied()));
         }
         out.extend(self.lifted_length());
+        out.push(self.peel_tension());
         out.push(self.clock.now().as_secs_f64());
         out
     }
@@ -331,11 +383,13 @@ impl Sim {
     }
 
     /// The tape model's step: the held strip follows the grips, tools press what lies
-    /// under them, and the pulls go to the arms for their next step.
+    /// under them, the nail lifts the first strip's end, the pinch grasps or lets go of
+    /// that end's flap and a held flap peels the dressing, and the pulls go to the arms
+    /// for their next step.
     fn step_tape(&mut self) {
         let grips = self.grips();
         let held = [
-            self.hand.holds().then_some(grips[0]),
+            self.hand.holds_strip().then_some(grips[0]),
             self.gripper.closed.then_some(grips[1]),
         ];
         let contacts = [
@@ -372,12 +426,18 @@ impl Sim {
             }
             self.inspector.peak[i] = self.inspector.peak[i].max(load + tools);
         }
-        // The nail under a tape edge feels the peel front (see tape/edge.rs).
-        let nail = self.hand_contact.map(|c| NailContact {
-            point: c.point,
-            normal_force: c.spring.norm(),
-            velocity: self.hand_arm.state().tool_velocity,
-        });
+        // The pinch closing on the dressing's flap, or opening (see tape/dressing.rs).
+        self.grasp_flap();
+        // The nail under a tape edge feels the peel front (see tape/edge.rs); an index
+        // finger pinching the flap is no nail under the tape.
+        let nail = self
+            .hand_contact
+            .filter(|_| !self.hand.holds_flap())
+            .map(|c| NailContact {
+                point: c.point,
+                normal_force: c.spring.norm(),
+                velocity: self.hand_arm.state().tool_velocity,
+            });
         // Its resistance goes to the arm as damping, integrated implicitly.
         self.hand_arm.peel_damping = match self.inspector.edge.as_mut() {
             Some(e) => {
@@ -386,10 +446,50 @@ impl Sim {
             }
             None => nalgebra::Matrix3::zeros(),
         };
-        self.hand_arm.tape_force = pulls[0];
+        // The held flap pulls the hand like a held strip's span: force and stiffness.
+        let (flap, flap_stiffness) = self.peel_dressing();
+        self.hand_arm.tape_force = pulls[0] + flap;
         self.gripper_arm.tape_force = pulls[1];
-        self.hand_arm.tape_stiffness = stiff[0];
+        self.hand_arm.tape_stiffness = stiff[0] + flap_stiffness;
         self.gripper_arm.tape_stiffness = stiff[1];
+    }
+
+    /// The pinch's grasp of the dressing's flap: taken as the fingers close near it (a
+    /// miss elsewhere), let go as they open.
+    fn grasp_flap(&mut self) {
+        let pinch = self.pinch_point();
+        let (Some(edge), Some(dressing)) = (&self.inspector.edge, &mut self.inspector.dressing)
+        else {
+            return;
+        };
+        if !self.hand.holds_flap() && dressing.held() {
+            dressing.release();
+        }
+        if self.hand.just_closed && self.hand.grip == Grip::Empty && dressing.grasp(edge, &pinch) {
+            self.hand.grip = Grip::Flap;
+        }
+    }
+
+    /// The held flap's step: the front moves on and the flap pulls the pinch; a pull above
+    /// what the pinch holds slips the flap out. Returns the pull on the hand's tool and
+    /// its stiffness.
+    fn peel_dressing(&mut self) -> (Vec3, nalgebra::Matrix3<f64>) {
+        let zero = (Vec3::zeros(), nalgebra::Matrix3::zeros());
+        let pinch = self.pinch_point();
+        let (Some(edge), Some(dressing)) = (&mut self.inspector.edge, &mut self.inspector.dressing)
+        else {
+            return zero;
+        };
+        if !dressing.held() {
+            return zero;
+        }
+        let capacity = self.hand.hold_capacity();
+        if !dressing.step(edge, &pinch, capacity, PERIOD.as_secs_f64()) {
+            // Slipped out: the fingers close on nothing.
+            self.hand.grip = Grip::Empty;
+            return zero;
+        }
+        (dressing.force(), dressing.stiffness())
     }
 
     fn fault_active(&self, now: f64) -> (bool, f64) {

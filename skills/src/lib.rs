@@ -9,6 +9,7 @@
 //! `safety` (the safety envelope stopped or refuses motion). Each node documents its own.
 
 pub mod detach;
+pub mod dressing;
 pub mod motion;
 pub mod placement;
 pub mod sensing;
@@ -35,6 +36,8 @@ pub fn register(registry: &mut Registry<Robot>) -> Result<(), RegistryError> {
     tape::strip_slot::register(registry)?;
     detach::align_fingertip::register(registry)?;
     detach::scratch_tape_edge::register(registry)?;
+    dressing::grasp_tape::register(registry)?;
+    dressing::peel_dressing::register(registry)?;
     Ok(())
 }
 

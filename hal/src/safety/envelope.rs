@@ -223,6 +223,9 @@ impl<H: Hal> Hal for Safe<H> {
     fn tape_inspector(&mut self) -> Result<&mut dyn crate::TapeInspector, HalError> {
         self.inner.tape_inspector()
     }
+    fn cutter(&mut self) -> Result<&mut dyn crate::Cutter, HalError> {
+        self.inner.cutter()
+    }
     fn scanner(&mut self) -> Result<&mut dyn SurfaceScanner, HalError> {
         self.inner.scanner()
     }

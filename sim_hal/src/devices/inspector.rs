@@ -1,16 +1,28 @@
 //! The tape inspection: reads the tape model, which it owns.
 
-use hal::{HalError, Health, StripReport, TapeInspector};
+use hal::{DressingReport, HalError, Health, StripReport, TapeInspector};
 
-use crate::tape::{SimTape, TapeEdge};
+use crate::tape::{Dressing, SimTape, TapeEdge};
 
-/// Every strip in the world and the largest force each put on the skin, and the free end
-/// of the first strip lying on the skin (which a nail can lift).
+/// Every strip in the world and the largest force each put on the skin, the free end of
+/// the first strip lying on the skin (which a nail can lift), and that strip as the
+/// dressing a hand peels off by its lifted end (not on a roll).
 #[derive(Debug, Default)]
 pub struct SimInspector {
     pub(crate) tapes: Vec<SimTape>,
     pub(crate) peak: Vec<f64>,
     pub(crate) edge: Option<TapeEdge>,
+    pub(crate) dressing: Option<Dressing>,
+}
+
+impl SimInspector {
+    /// How far the dressing has come off; `None` without a tape on the skin.
+    pub(crate) fn dressing_report(&self) -> Option<DressingReport> {
+        match (&self.edge, &self.dressing) {
+            (Some(e), Some(d)) => Some(d.report(e)),
+            _ => None,
+        }
+    }
 }
 
 impl TapeInspector for SimInspector {
@@ -22,8 +34,12 @@ impl TapeInspector for SimInspector {
             .map(|(t, p)| t.report(*p))
             .collect())
     }
+    /// The detached length: the nail's lifted end and the peeled dressing's front are one.
     fn lifted_edge(&mut self) -> Result<Option<f64>, HalError> {
         Ok(self.edge.as_ref().map(|e| e.lifted()))
+    }
+    fn dressing(&mut self) -> Result<Option<DressingReport>, HalError> {
+        Ok(self.dressing_report())
     }
     fn health(&self) -> Health {
         Health::Ok

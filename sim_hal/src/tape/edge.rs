@@ -27,17 +27,16 @@
 //!   control: there is a force window to regulate.
 //! - **Rate.** Pressure-sensitive adhesives are viscoelastic: the energy to open the front
 //!   rises with the speed v it is opened at, G(v) = G·(max(v, 0.5 mm/s) / v₀)^n with
-//!   v₀ = 5 mm/s (300 mm/min, the rate of the standard peel tests the values of G come
-//!   from: ASTM D3330, PSTC-101) and n = 0.25 (peel force grows as a power of about 0.1
-//!   to 0.5 of the rate over the rubbery plateau of such adhesives, Gent & Petrich 1969,
-//!   "Adhesion of viscoelastic materials to rigid substrates", Proc. R. Soc. A 310; the
-//!   value within that range is an assumption). Scratching fast needs a firmer press.
+//!   v₀ = 5 mm/s and n = 0.25 ([`super::peel::rate_factor`], where the values' sources
+//!   are; the peeled dressing uses the same function). Scratching fast needs a firmer press.
 //! - **Re-catch.** A nail put down under an already lifted flap catches again.
 //!
 //! The adhesion energy varies along the tape, G(s) = G₀·exp(σ·z(s) − σ²/2) with z a
 //! seeded unit Gaussian field (σ = 0.3, correlation length 2 mm; see [`AdhesionField`]),
 //! so the peel force fluctuates along a stroke as real peel traces do; its mean is
-//! w·G₀ / (1 − cos θ) ([`TapeEdge::mean_peel_force`]).
+//! w·G₀ / (1 − cos θ) ([`TapeEdge::mean_peel_force`]). Where a gauze lies under the tape
+//! ([`TapeEdge::with_gauze`]) the tape is stuck to the gauze, not to the skin: G = 0 there,
+//! and the gauze comes off with the tape.
 //!
 //! Parameters (all assumptions of this model unless a source is given): nail edge width
 //! w = 3 mm (the RH56's 3D-printed nail cap is a few millimetres wide), wedge angle 45°,
@@ -50,6 +49,9 @@ use serde::{Deserialize, Serialize};
 
 use super::adhesion::AdhesionField;
 use super::geometry::EdgeGeometry;
+#[cfg(test)]
+use super::peel::PEEL_RATE_REF;
+use super::peel::{kendall_force, rate_factor};
 
 /// What the tape sticks to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -126,19 +128,13 @@ const BACK_OUT: f64 = 0.0005;
 /// A step longer than this along the tape is no sliding nail (1 m/s at 1 kHz is ten times
 /// the fastest stroke) but a new contact, or s wrapping round a roll, m.
 const JUMP: f64 = 0.01;
-/// Peel rate at which G₀ holds, m/s: 300 mm/min, the rate of the standard peel tests
-/// (ASTM D3330, PSTC-101) the substrate values come from.
-pub const PEEL_RATE_REF: f64 = 0.005;
-/// Exponent of the adhesion energy's rise with peel rate.
-const RATE_EXPONENT: f64 = 0.25;
 /// Below this push the front's resistance is viscous instead of constant, m/s.
 const PEEL_REGULARISATION: f64 = 0.001;
-/// Below this speed the front is taken to creep at it, m/s.
-const RATE_FLOOR: f64 = 0.0005;
 
-/// Force the peel front needs to move with adhesion energy `g`, N: F = w·G / (1 − cos θ).
+/// Force the peel front needs to move with adhesion energy `g`, N: F = w·G / (1 − cos θ)
+/// (Kendall's law of an inextensible film, E·h → ∞).
 fn peel_force(g: f64) -> f64 {
-    NAIL_WIDTH * g / (1.0 - WEDGE.cos())
+    kendall_force(g, f64::INFINITY, NAIL_WIDTH, WEDGE)
 }
 
 /// A tape end that a nail can lift.
@@ -149,6 +145,8 @@ pub struct TapeEdge {
     length: f64,
     substrate: Substrate,
     adhesion: AdhesionField,
+    /// Where a gauze lies under the tape, from and to s, m (no adhesion there).
+    gauze: Option<(f64, f64)>,
     lifted: f64,
     caught: bool,
     last: Option<f64>,
@@ -173,6 +171,7 @@ impl TapeEdge {
             length: length.min(geometry.reach()),
             substrate,
             adhesion,
+            gauze: None,
             lifted: 0.0,
             caught: false,
             last: None,
@@ -180,9 +179,37 @@ impl TapeEdge {
         }
     }
 
+    /// The same end with a gauze under the tape from `from` to `to` along it (m from the
+    /// end): the tape is stuck to the gauze, which is not stuck to the skin, so nothing
+    /// holds the tape there (G = 0) and the gauze comes off with it.
+    pub fn with_gauze(mut self, from: f64, to: f64) -> Self {
+        self.gauze = Some((from.min(to), from.max(to)));
+        self
+    }
+
+    /// Where the gauze lies along the tape, from and to s (m from the end); `None` without.
+    pub fn gauze(&self) -> Option<(f64, f64)> {
+        self.gauze
+    }
+
+    /// The adhesion energy holding the tape at `s` (m from the end), J/m²: the field's G(s),
+    /// or 0 over the gauze.
+    pub fn adhesion_at(&self, s: f64) -> f64 {
+        match self.gauze {
+            Some((a, b)) if (a..b).contains(&s) => 0.0,
+            _ => self.adhesion.at(s),
+        }
+    }
+
     /// Detached length from the end, m (the ERL).
     pub fn lifted(&self) -> f64 {
         self.lifted
+    }
+
+    /// Detach the tape from the end up to `s` (m), no further than its length; the front
+    /// never moves back.
+    pub(crate) fn detach_to(&mut self, s: f64) {
+        self.lifted = self.lifted.max(s.min(self.length));
     }
 
     /// Whether the nail is under the tape now.
@@ -238,7 +265,7 @@ impl TapeEdge {
 
     /// Force the peel front needs to move at `s` from the end, N: F = w·G(s) / (1 − cos θ).
     pub fn peel_force_at(&self, s: f64) -> f64 {
-        peel_force(self.adhesion.at(s))
+        peel_force(self.adhesion_at(s))
     }
 
     /// The peel force with the mean adhesion energy G₀, N.
@@ -271,7 +298,7 @@ impl TapeEdge {
         // lifted length when it is back under the flap.
         let n = here.normal;
         let v = c.velocity - n * c.velocity.dot(&n);
-        let rate = (v.norm().max(RATE_FLOOR) / PEEL_RATE_REF).powf(RATE_EXPONENT);
+        let rate = rate_factor(v.norm());
         let peel = self.peel_force_at(s.max(self.lifted)) * rate;
         if !self.caught {
             // Over the end line from the bare side, or in under a lifted flap.

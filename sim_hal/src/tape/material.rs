@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::peel::kendall_force;
+
 /// A strip of tape held between the two grippers at the start of a scenario.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -73,10 +75,14 @@ impl TapeMaterial {
     /// with E·h = E·A / b. At 90° and above it is ≈ b·G/(1 − cos θ); pulled along the skin
     /// (θ → 0) the tape's stretch bounds it at b·√(2·E·h·G).
     pub fn peel_force(&self, w: f64, theta: f64) -> f64 {
-        let eh = self.axial_stiffness / self.width;
         let g = w.max(0.0) * self.adhesion_energy;
-        let c = 1.0 - theta.cos();
-        self.width * eh * (-c + (c * c + 2.0 * g / eh).sqrt())
+        kendall_force(g, self.membrane_stiffness(), self.width, theta)
+    }
+
+    /// Membrane stiffness E·h = E·A / b, N/m (Kendall's elastic term; 10 kN/m for
+    /// Micropore's 250 N per 25 mm).
+    pub fn membrane_stiffness(&self) -> f64 {
+        self.axial_stiffness / self.width
     }
 
     /// Adhesion fraction reached under contact pressure `p`, Pa:

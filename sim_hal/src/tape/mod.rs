@@ -1,6 +1,8 @@
 //! Simulated tape on the true skin: strips placed by two grips (below), and a strip's
 //! end lifted by a nail (`edge.rs`, for tape initial detachment), on skin or round a roll
-//! (`geometry.rs`), with an adhesion energy that varies along the tape (`adhesion.rs`).
+//! (`geometry.rs`), with an adhesion energy that varies along the tape (`adhesion.rs`);
+//! the dressing then peeled off by that end (`dressing.rs`). Kendall's peel law, its rate
+//! dependence and the peel angle, which all of them use, are in `peel.rs`.
 //!
 //! A strip is a chain of 1 mm elements between the two grips. Nothing sticks in the air:
 //! the part between the stuck elements and a grip is a *free span*, straight from its
@@ -30,15 +32,18 @@
 //! Materials and their sources are in [`TapeMaterial`]; the metrics in `report.rs`.
 
 mod adhesion;
+mod dressing;
 mod edge;
 mod geometry;
 mod material;
+pub mod peel;
 mod report;
 mod strip;
 
 pub use adhesion::{
     AdhesionField, CORRELATION_LENGTH, NODE_SPACING, SIGMA, STREAM as ADHESION_STREAM,
 };
+pub use dressing::{Dressing, FLAP_RAISE, GRASP_REACH, MIN_FLAP, PAD_FRICTION};
 pub use edge::{NailContact, Substrate, SubstrateKind, TapeEdge};
 pub use geometry::{EdgeGeometry, Local, RollArc};
 pub use material::{HeldTape, TapeMaterial};

@@ -20,15 +20,12 @@
 
 use std::f64::consts::PI;
 use std::sync::Arc;
-use std::time::Duration;
 
 use bt_core::{
     BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, Output, PortBindings,
     PortSpec, PortType, Registry, RegistryError, Status,
 };
-use hal::{
-    ArmCommand, ArmId, CameraId, CartesianTrajectory, ControlMode, Motion, Pose, StopReason, Vec3,
-};
+use hal::{ArmCommand, ArmId, CameraId, Motion, Pose, Vec3};
 use nalgebra::{Rotation3, UnitQuaternion};
 
 use super::backproject::depth_at;
@@ -36,7 +33,7 @@ use super::end_line::end_line;
 use super::polyline::Pixel;
 use crate::Robot;
 use crate::fail::{self, check_literal, point, positive_force, read};
-use crate::motion::reach::check_path;
+use crate::motion::straight::{progress, straight};
 
 /// Node type name in tree files.
 pub const NAME: &str = "AlignFingertip";
@@ -64,6 +61,7 @@ enum Phase {
     Touching {
         landing: Vec3,
         inward: Vec3,
+        normal: Vec3,
         end: Vec3,
     },
 }
@@ -76,6 +74,7 @@ struct AlignFingertip {
     contact: Output<Arc<[f64]>>,
     inward: Output<Arc<[f64]>>,
     tape_end: Output<Arc<[f64]>>,
+    normal: Output<Arc<[f64]>>,
     error_mm: Output<f64>,
     phase: Option<Phase>,
 }
@@ -100,29 +99,8 @@ fn list(v: Vec3) -> Arc<[f64]> {
     Arc::from([v.x, v.y, v.z].as_slice())
 }
 
-/// A straight, position-controlled move of the hand arm's tool to `to`, checked for reach.
 fn move_hand(cx: &mut Ctx<'_, Robot>, to: Pose) -> Result<(), Failure> {
-    let from = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
-    let d = (to.translation.vector - from.translation.vector).norm();
-    let turn = from.rotation.angle_to(&to.rotation);
-    let secs = (d / SPEED).max(turn / 0.5).max(0.2);
-    let t = CartesianTrajectory::straight(
-        from,
-        to,
-        Duration::from_secs_f64(secs),
-        Duration::from_millis(10),
-    )
-    .map_err(|e| Failure::new("stopped", e.to_string()))?;
-    check_path(cx.world, ArmId::Hand, t.waypoints(), "alignment move")?;
-    cx.world
-        .arm(ArmId::Hand)
-        .and_then(|a| {
-            a.command(ArmCommand::Follow {
-                trajectory: t,
-                mode: ControlMode::Position,
-            })
-        })
-        .map_err(fail::hal)
+    straight(cx, ArmId::Hand, to, SPEED, "alignment move")
 }
 
 /// The tool pose with its pad at `pad_point` (plus `lift` along `normal`), z into the skin
@@ -234,25 +212,8 @@ impl AlignFingertip {
         Ok((end, inward, normal))
     }
 
-    fn motion(cx: &mut Ctx<'_, Robot>) -> Result<Option<Motion>, Failure> {
-        let m = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().motion;
-        match m {
-            Motion::Moving { .. } => match cx.world.safety_fault() {
-                Some(why) => Err(Failure::new("safety", why)),
-                None => Ok(None),
-            },
-            Motion::Stopped(StopReason::Safety(why)) => Err(Failure::new("safety", why)),
-            Motion::Stopped(StopReason::Unreachable(why)) => Err(Failure::new("unreachable", why)),
-            Motion::Stopped(StopReason::Commanded) | Motion::Idle => Err(Failure::new(
-                "stopped",
-                "the hand arm's motion was replaced or stopped",
-            )),
-            done => Ok(Some(done)),
-        }
-    }
-
     fn step(&mut self, cx: &mut Ctx<'_, Robot>, phase: Phase) -> Result<Option<Phase>, Failure> {
-        let Some(motion) = Self::motion(cx)? else {
+        let Some(motion) = progress(cx, ArmId::Hand)? else {
             return Ok(Some(phase));
         };
         let pad = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.pad();
@@ -293,12 +254,14 @@ impl AlignFingertip {
                 Ok(Some(Phase::Touching {
                     landing,
                     inward,
+                    normal,
                     end,
                 }))
             }
             Phase::Touching {
                 landing,
                 inward,
+                normal,
                 end,
             } => {
                 if motion == Motion::NoContact {
@@ -316,6 +279,7 @@ impl AlignFingertip {
                 cx.set(&self.contact, list(contact))?;
                 cx.set(&self.inward, list(inward))?;
                 cx.set(&self.tape_end, list(end))?;
+                cx.set(&self.normal, list(normal))?;
                 cx.set(&self.error_mm, error * 1e3)?;
                 cx.log(&format!(
                     "nail at the tape's end, {:.1} mm from where it aimed",
@@ -379,6 +343,7 @@ fn build(p: &PortBindings<'_>) -> Result<AlignFingertip, BuildError> {
         contact: p.output("contact")?,
         inward: p.output("inward")?,
         tape_end: p.output("tape_end")?,
+        normal: p.output("normal")?,
         error_mm: p.output("error_mm")?,
         phase: None,
     })
@@ -443,6 +408,11 @@ pub fn manifest() -> NodeManifest {
         "tape_end",
         PortType::FloatList,
         "The tape's end as the camera saw it [x, y, z], m.",
+    ))
+    .port(PortSpec::output(
+        "normal",
+        PortType::FloatList,
+        "The surface's outward unit normal at the end, as the depth gave it.",
     ))
     .port(PortSpec::output(
         "error_mm",

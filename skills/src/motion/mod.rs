@@ -3,3 +3,4 @@
 pub mod move_hand;
 pub mod move_to;
 pub(crate) mod reach;
+pub(crate) mod straight;

@@ -1,0 +1,343 @@
+//! GraspTape: pinch the flap a nail has lifted, and check the grasp with a short pull.
+//!
+//! 1. Thumb and index open; the hand's tool (the index fingertip) goes 15 mm above the
+//!    flap at `depth_mm` from the tape's end, then down onto it at 5 mm/s.
+//! 2. Thumb and index close to `angle` with a force limit of `force` N.
+//! 3. No pinch force (the fingers closed on nothing): `miss`.
+//! 4. The F/T is zeroed and the hand pulls `pull_mm` straight up: the flap must pull back
+//!    with at least `min_pull_force` N and the pinch must still feel it; otherwise `slip`.
+//!
+//! The flap's geometry comes from AlignFingertip (`tape_end`, `inward`, `normal`) and
+//! ScratchTapeEdge (`lifted_mm`: a flap shorter than `depth_mm` + 2 mm cannot be pinched
+//! there: `port`). Writes the pinch point (`grip`) and the pull's force. Failure codes:
+//! `miss`, `slip`, `safety`, `unreachable`, `stopped`, `hal`, `port`.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use bt_core::{
+    BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, Output, PortBindings,
+    PortSpec, PortType, Registry, RegistryError, Status,
+};
+use hal::{ArmCommand, ArmId, Pose, Vec3};
+
+use super::pinch::{HELD, UNITS_PER_N, pinch_force, set_pinch};
+use crate::Robot;
+use crate::fail::{self, check_literal, in_range, point, positive_force, read};
+use crate::motion::straight::{progress, straight};
+
+/// Node type name in tree files.
+pub const NAME: &str = "GraspTape";
+
+/// Height above the flap the fingertip comes down from, m.
+const ABOVE: f64 = 0.015;
+/// Travel and descent speeds, m/s.
+const TRAVEL: f64 = 0.05;
+const DESCENT: f64 = 0.005;
+/// Longest the fingers may take to close.
+const CLOSING: Duration = Duration::from_millis(1500);
+/// Open, in hand units.
+const OPEN: u16 = 1000;
+
+#[derive(Clone, Copy, Debug)]
+enum Phase {
+    Opening { since: Duration },
+    Above { grip: Vec3 },
+    Descending { grip: Vec3 },
+    Closing { grip: Vec3, since: Duration },
+    Pulling { grip: Vec3 },
+}
+
+struct GraspTape {
+    tape_end: Input<Arc<[f64]>>,
+    inward: Input<Arc<[f64]>>,
+    normal: Input<Arc<[f64]>>,
+    lifted_mm: Input<f64>,
+    depth_mm: Input<f64>,
+    angle: Input<i64>,
+    force: Input<f64>,
+    pull_mm: Input<f64>,
+    min_pull_force: Input<f64>,
+    grip: Output<Arc<[f64]>>,
+    pull_force: Output<f64>,
+    phase: Option<Phase>,
+}
+
+fn angle(v: &i64) -> Result<u16, String> {
+    u16::try_from(*v)
+        .ok()
+        .filter(|a| *a <= 1000)
+        .ok_or_else(|| format!("must be 0–1000 hand units (0 closed), got {v}"))
+}
+
+fn pinch_newtons(v: &f64) -> Result<f64, String> {
+    in_range(0.1, 10.0, "N")(v)
+}
+
+impl GraspTape {
+    /// The pinch point on the flap and the tool pose that puts the index fingertip there
+    /// (the tool keeps its orientation from the alignment).
+    fn target(&self, cx: &mut Ctx<'_, Robot>) -> Result<(Vec3, Vec3), Failure> {
+        let end = read(cx, &self.tape_end, point)?;
+        let inward = read(cx, &self.inward, point)?;
+        let normal = read(cx, &self.normal, point)?
+            .try_normalize(1e-9)
+            .ok_or_else(|| fail::port("normal", "is zero"))?;
+        let lifted = read(cx, &self.lifted_mm, in_range(0.0, 1000.0, "mm"))? * 1e-3;
+        let depth = read(cx, &self.depth_mm, in_range(1.0, 50.0, "mm"))? * 1e-3;
+        if lifted < depth + 0.002 {
+            return Err(fail::port(
+                "lifted_mm",
+                format!(
+                    "a flap of {:.1} mm cannot be pinched {:.1} mm from its end",
+                    lifted * 1e3,
+                    depth * 1e3
+                ),
+            ));
+        }
+        let u = (inward - normal * inward.dot(&normal))
+            .try_normalize(1e-9)
+            .ok_or_else(|| fail::port("inward", "runs along the normal"))?;
+        Ok((end + u * depth, normal))
+    }
+
+    fn tool_at(cx: &mut Ctx<'_, Robot>, p: Vec3) -> Result<Pose, Failure> {
+        let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
+        Ok(Pose::from_parts(p.into(), tool.rotation))
+    }
+
+    fn step(&mut self, cx: &mut Ctx<'_, Robot>, phase: Phase) -> Result<Option<Phase>, Failure> {
+        match phase {
+            Phase::Opening { since } => {
+                let angles = cx.world.hand().map_err(fail::hal)?.angles();
+                let open = super::pinch::PINCH.iter().all(|&i| angles[i] >= OPEN - 50);
+                if !open && cx.now().saturating_sub(since) < CLOSING {
+                    return Ok(Some(phase));
+                }
+                let (grip, normal) = self.target(cx)?;
+                let pad = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.pad();
+                let above = Self::tool_at(cx, grip + normal * (pad + ABOVE))?;
+                straight(cx, ArmId::Hand, above, TRAVEL, "move over the flap")?;
+                Ok(Some(Phase::Above { grip }))
+            }
+            Phase::Above { grip } => {
+                if progress(cx, ArmId::Hand)?.is_none() {
+                    return Ok(Some(phase));
+                }
+                let normal = read(cx, &self.normal, point)?.normalize();
+                let pad = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.pad();
+                let down = Self::tool_at(cx, grip + normal * pad)?;
+                straight(cx, ArmId::Hand, down, DESCENT, "descent onto the flap")?;
+                Ok(Some(Phase::Descending { grip }))
+            }
+            Phase::Descending { grip } => {
+                if progress(cx, ArmId::Hand)?.is_none() {
+                    return Ok(Some(phase));
+                }
+                let a = read(cx, &self.angle, angle)?;
+                let f = read(cx, &self.force, pinch_newtons)?;
+                set_pinch(cx, a, (f * UNITS_PER_N).round() as u16)?;
+                Ok(Some(Phase::Closing {
+                    grip,
+                    since: cx.now(),
+                }))
+            }
+            Phase::Closing { grip, since } => {
+                let a = read(cx, &self.angle, angle)?;
+                let angles = cx.world.hand().map_err(fail::hal)?.angles();
+                let force = pinch_force(cx)?;
+                let closed = super::pinch::PINCH
+                    .iter()
+                    .all(|&i| angles[i].abs_diff(a) <= 20);
+                if force < HELD && !closed && cx.now().saturating_sub(since) < CLOSING {
+                    return Ok(Some(phase));
+                }
+                if force < HELD {
+                    return Err(Failure::new(
+                        "miss",
+                        "thumb and index closed on nothing: no flap between them",
+                    ));
+                }
+                cx.world
+                    .force_torque()
+                    .and_then(|ft| ft.bias())
+                    .map_err(fail::hal)?;
+                let normal = read(cx, &self.normal, point)?.normalize();
+                let pull = read(cx, &self.pull_mm, in_range(0.5, 20.0, "mm"))? * 1e-3;
+                let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
+                let up = Pose::from_parts(
+                    (tool.translation.vector + normal * pull).into(),
+                    tool.rotation,
+                );
+                straight(cx, ArmId::Hand, up, DESCENT, "test pull")?;
+                Ok(Some(Phase::Pulling { grip }))
+            }
+            Phase::Pulling { grip } => {
+                if progress(cx, ArmId::Hand)?.is_none() {
+                    return Ok(Some(phase));
+                }
+                let min = read(cx, &self.min_pull_force, positive_force)?;
+                let pulled = cx
+                    .world
+                    .force_torque()
+                    .map_err(fail::hal)?
+                    .wrench()
+                    .value
+                    .force
+                    .norm();
+                let force = pinch_force(cx)?;
+                cx.set(&self.pull_force, pulled)?;
+                if force < HELD {
+                    return Err(Failure::new(
+                        "slip",
+                        "the flap slipped out of the pinch during the test pull",
+                    ));
+                }
+                if pulled < min {
+                    return Err(Failure::new(
+                        "slip",
+                        format!(
+                            "the test pull felt {pulled:.2} N, under {min:.2} N: the pinch holds no \
+                             tape that is still stuck"
+                        ),
+                    ));
+                }
+                cx.set(&self.grip, Arc::from([grip.x, grip.y, grip.z].as_slice()))?;
+                cx.log(&format!("flap held, pulling back with {pulled:.2} N"));
+                Ok(None)
+            }
+        }
+    }
+}
+
+impl Leaf<Robot> for GraspTape {
+    fn on_start(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
+        self.phase = None;
+        self.target(cx)?;
+        read(cx, &self.angle, angle)?;
+        read(cx, &self.force, pinch_newtons)?;
+        if let Some(why) = cx.world.safety_fault() {
+            return Err(Failure::new("safety", format!("motion refused: {why}")));
+        }
+        set_pinch(cx, OPEN, 1000)?;
+        self.phase = Some(Phase::Opening { since: cx.now() });
+        Ok(Status::Running)
+    }
+
+    fn on_running(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
+        let Some(phase) = self.phase.take() else {
+            return Err(Failure::new("stopped", "no grasp in progress"));
+        };
+        match self.step(cx, phase)? {
+            Some(next) => {
+                self.phase = Some(next);
+                Ok(Status::Running)
+            }
+            None => Ok(Status::Success),
+        }
+    }
+
+    fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
+        if self.phase.take().is_some()
+            && let Err(e) = cx
+                .world
+                .arm(ArmId::Hand)
+                .and_then(|a| a.command(ArmCommand::Hold))
+        {
+            cx.log(&format!("halted, but the hand arm refused to hold: {e}"));
+        }
+    }
+}
+
+fn build(p: &PortBindings<'_>) -> Result<GraspTape, BuildError> {
+    for name in ["tape_end", "inward", "normal"] {
+        check_literal(p, name, point)?;
+    }
+    check_literal(p, "depth_mm", in_range(1.0, 50.0, "mm"))?;
+    check_literal(p, "angle", angle)?;
+    check_literal(p, "force", pinch_newtons)?;
+    check_literal(p, "pull_mm", in_range(0.5, 20.0, "mm"))?;
+    check_literal(p, "min_pull_force", positive_force)?;
+    Ok(GraspTape {
+        tape_end: p.input("tape_end")?,
+        inward: p.input("inward")?,
+        normal: p.input("normal")?,
+        lifted_mm: p.input("lifted_mm")?,
+        depth_mm: p.input("depth_mm")?,
+        angle: p.input("angle")?,
+        force: p.input("force")?,
+        pull_mm: p.input("pull_mm")?,
+        min_pull_force: p.input("min_pull_force")?,
+        grip: p.output("grip")?,
+        pull_force: p.output("pull_force")?,
+        phase: None,
+    })
+}
+
+/// The GraspTape manifest.
+pub fn manifest() -> NodeManifest {
+    let list = |name, doc| PortSpec::input(name, PortType::FloatList, doc).required();
+    NodeManifest::action(
+        NAME,
+        "Pinches the flap a nail lifted (thumb and index, to `angle` with `force` N), \
+         `depth_mm` from the tape's end, and checks the grasp with a `pull_mm` pull that \
+         must feel `min_pull_force`. Fails with `miss` (nothing between the fingers) or \
+         `slip` (the flap came out, or nothing pulls back).",
+    )
+    .asynchronous()
+    .port(list(
+        "tape_end",
+        "The tape's end [x, y, z] (AlignFingertip's tape_end), m.",
+    ))
+    .port(list("inward", "Direction from the end into the tape."))
+    .port(list("normal", "The surface's outward normal at the end."))
+    .port(
+        PortSpec::input(
+            "lifted_mm",
+            PortType::Float,
+            "How far the end is lifted (ScratchTapeEdge's erl_mm), mm.",
+        )
+        .required(),
+    )
+    .port(
+        PortSpec::input(
+            "depth_mm",
+            PortType::Float,
+            "Pinch this far from the end, mm.",
+        )
+        .default(3.0),
+    )
+    .port(
+        PortSpec::input(
+            "angle",
+            PortType::Int,
+            "Thumb and index closing angle, hand units (0 closed).",
+        )
+        .default(0i64),
+    )
+    .port(PortSpec::input("force", PortType::Float, "Pinch force limit, N.").default(4.0))
+    .port(PortSpec::input("pull_mm", PortType::Float, "Test pull, mm.").default(3.0))
+    .port(
+        PortSpec::input(
+            "min_pull_force",
+            PortType::Float,
+            "Least force the test pull must feel, N.",
+        )
+        .default(0.2),
+    )
+    .port(PortSpec::output(
+        "grip",
+        PortType::FloatList,
+        "Where the flap is pinched [x, y, z], m.",
+    ))
+    .port(PortSpec::output(
+        "pull_force",
+        PortType::Float,
+        "Force the test pull felt, N.",
+    ))
+}
+
+/// Register GraspTape.
+pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
+    r.register(manifest(), build)
+}
