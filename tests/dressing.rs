@@ -178,3 +178,50 @@ fn a_peel_that_loads_the_skin_past_its_limit_slows_then_stops() {
         }
     }
 }
+
+fn gauze_run(seed: u64, at: Option<[f64; 3]>) -> (Finish, Tree<Robot>) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/trees/scenarios/leg_gauze.ron");
+    let mut s = Scenario::load(std::path::Path::new(path)).unwrap();
+    s.seed = seed;
+    let sim = SimRobot::new(s).unwrap();
+    let wound = sim.anatomy().wound;
+    let at = at.map_or_else(
+        || "\"{wound}\"".to_string(),
+        |d| {
+            format!(
+                "[{}, {}, {}]",
+                wound.x + d[0],
+                wound.y + d[1],
+                wound.z + d[2]
+            )
+        },
+    );
+    let mut robot = sim.into_robot();
+    let mut tree = load(&format!(
+        r#"TreeFile(main: "g", trees: {{ "g": Tree(root: Sequence([
+            Action("ScanWound", {{ "at": "{{wound}}" }}),
+            Action("PlaceGauze", {{ "at": {at}, "offset_mm": "{{offset}}", "flat": "{{flat}}" }}),
+        ])) }})"#
+    ));
+    (run(&mut tree, &mut robot), tree)
+}
+
+#[test]
+fn the_gauze_pad_lands_centred_and_flat_and_a_pad_put_beside_the_wound_is_refused() {
+    for seed in 0..5 {
+        let (finish, tree) = gauze_run(seed, None);
+        assert_eq!(finish, Finish::Done(Status::Success), "seed {seed}");
+        let offset: f64 = tree.blackboard().get("offset").unwrap();
+        let flat: f64 = tree.blackboard().get("flat").unwrap();
+        assert!(
+            offset < 2.0 && flat > 0.95,
+            "seed {seed}: {offset} mm, {flat}"
+        );
+    }
+    // Put 20 mm along the leg from the wound: the inspection finds it misplaced.
+    let (finish, tree) = gauze_run(0, Some([0.02, 0.0, 0.0]));
+    assert_eq!(finish, Finish::Done(Status::Failure));
+    assert_eq!(failure(&tree), "misplaced");
+    let offset: f64 = tree.blackboard().get("offset").unwrap();
+    assert!((offset - 20.0).abs() < 2.0, "{offset}");
+}

@@ -11,16 +11,20 @@
 //!     tapes: [(length_mm: 120.0, width_mm: 25.0, angle_deg: 0.0)],   // around the wound
 //!     gauze: Some((length_mm: 50.0, centre_mm: Some(60.0))),  // under tapes[0]
 //!     held_tape: Some((length_mm: 150.0, width_mm: 25.0)),  // a fresh strip between the grips
+//!     held_gauze: None,        // Some((size_mm: 50.0)): a gauze pad in the gripper
 //!     substrate: Skin,         // Skin | Phantom | Roll: what `tapes` stick to
 //!     roll: None,              // Some((radius_mm: 20.0)): a tape roll instead of the skin
 //!     faults: [FtDropout(from_s: 1.0, until_s: 1.5)],
 //! )
 //! ```
 //!
-//! With `roll: Some((radius_mm: 20.0, width_mm: 25.0, free_arc_mm: 60.0))` the world's
-//! surface (what contacts, cameras and the scanner see) is that roll standing on the table
-//! under the site's wound, and the tape whose end a nail lifts is the roll's outer layer
-//! (`anatomy/roll.rs`); `anatomy.wound` is then the middle of its free end. A roll implies
+//! With `roll: Some((radius_mm: 20.0, width_mm: 25.0, free_arc_mm: 60.0, blade_mm: 30.0))`
+//! the world's surface (what contacts, cameras and the scanner see) is that roll standing
+//! on the table under the site's wound, and the tape whose end a nail lifts is the roll's
+//! outer layer (`anatomy/roll.rs`); `anatomy.wound` is then the middle of its free end.
+//! The roll turns freely in a dispenser whose blade stands `blade_mm` out from the roll
+//! over its free end (`Hal::cutter`): the hand can take the lifted end, unwind tape and
+//! the gripper grip it for a cut (`tape/feed.rs`). A roll implies
 //! `substrate: Roll` (left out, or `Skin` as by default, it becomes `Roll`; `Phantom` is
 //! an error), and `substrate: Roll` needs a roll. The roll's outer layer is the only
 //! strip: `tapes` and `mesh` cannot be combined with a roll (a located error). The site
@@ -33,6 +37,12 @@
 //! and the gauze is not stuck to the skin, so peeling the tape meets no adhesion over it and
 //! the gauze comes off with the tape (`tape/dressing.rs`). The gauze must lie under the
 //! tape, between its ends; without `tapes`, or with a roll, a gauze is an error.
+//!
+//! With `held_gauze: Some((size_mm: 50.0))` the gripper starts closed on a square gauze
+//! pad of that side (default 50 mm; 5–200 mm), centred at its pads' point in its tool
+//! frame's x–y plane; opened, it lets the pad go onto the skin below, and the tape
+//! inspection's `gauze()` reports how it lies (`tape/gauze.rs`). The gripper holds one
+//! thing: `held_gauze` and `held_tape` cannot be combined.
 
 use std::path::{Path, PathBuf};
 
@@ -105,6 +115,24 @@ pub struct Gauze {
 
 fn gauze_length() -> f64 {
     50.0
+}
+
+/// A square gauze pad the gripper holds at the start, to put on the wound
+/// (`tape/gauze.rs`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GauzePad {
+    /// Side, mm (default 50 mm, a common wound pad's size; 5–200).
+    #[serde(default = "gauze_length")]
+    pub size_mm: f64,
+}
+
+impl Default for GauzePad {
+    fn default() -> Self {
+        GauzePad {
+            size_mm: gauze_length(),
+        }
+    }
 }
 
 impl Default for Gauze {
@@ -181,6 +209,10 @@ pub struct Scenario {
     /// wound, slack: the world starts where tape placement begins.
     #[serde(default)]
     pub held_tape: Option<HeldTape>,
+    /// A gauze pad held by the gripper, closed on it, to let go onto the wound (see the
+    /// module doc).
+    #[serde(default)]
+    pub held_gauze: Option<GauzePad>,
     /// What the `tapes` stick to, for lifting their ends: `Skin` (default), `Phantom` or
     /// `Roll`. Sets the adhesion energy, and for `Phantom` and `Roll` the tissue's Young's
     /// modulus and friction (see `tape/edge.rs`). `Roll` needs `roll`, which sets the
@@ -215,6 +247,7 @@ impl Scenario {
             gauze: None,
             faults: Vec::new(),
             held_tape: None,
+            held_gauze: None,
             substrate: SubstrateKind::Skin,
             roll: None,
         }
@@ -336,6 +369,20 @@ impl Scenario {
                 format!("held_tape {h:?}: length_mm must be 20–600 and width_mm positive"),
             ));
         }
+        if let Some(g) = &self.held_gauze {
+            if !(g.size_mm.is_finite() && (5.0..=200.0).contains(&g.size_mm)) {
+                return Err((
+                    "held_gauze.size_mm",
+                    format!("held_gauze.size_mm must be 5–200 mm, found {}", g.size_mm),
+                ));
+            }
+            if self.held_tape.is_some() {
+                return Err((
+                    "held_gauze",
+                    "the gripper holds one thing: leave out `held_tape` or `held_gauze`".into(),
+                ));
+            }
+        }
         self.check_roll()?;
         for f in &self.faults {
             let (a, b) = match *f {
@@ -441,6 +488,12 @@ impl Scenario {
                 return Err((name, format!("{name} must be {lo}–{hi} mm, found {v}")));
             }
         }
+        if !(roll.blade_mm.is_finite() && (5.0..=200.0).contains(&roll.blade_mm)) {
+            return Err((
+                "roll.blade_mm",
+                format!("roll.blade_mm must be 5–200 mm, found {}", roll.blade_mm),
+            ));
+        }
         if !(roll.free_arc_mm.is_finite() && roll.free_arc_mm > 0.0) {
             return Err((
                 "roll.free_arc_mm",
@@ -536,7 +589,8 @@ mod tests {
             Some(TapeRoll {
                 radius_mm: 25.0,
                 width_mm: 12.5,
-                free_arc_mm: 40.0
+                free_arc_mm: 40.0,
+                blade_mm: 30.0,
             })
         );
         let mut code = Scenario::new(Site::LowerLeg, 1);
@@ -602,6 +656,31 @@ mod tests {
                 .to_string()
                 .contains("a gauze lies under")
         );
+    }
+
+    #[test]
+    fn a_held_gauze_parses_with_its_default_size_and_errors_are_located() {
+        let s = Scenario::parse("s.ron", "Scenario(site: LowerLeg, held_gauze: Some(()))").unwrap();
+        assert_eq!(s.held_gauze, Some(GauzePad { size_mm: 50.0 }));
+        assert_eq!(
+            Scenario::new(Site::Hip, 0).held_gauze,
+            None,
+            "none by default"
+        );
+        let e = error("Scenario(site: LowerLeg,\n  held_gauze: Some((size_mm: 1.0)))");
+        assert!(
+            e.starts_with("s.ron:2:21: held_gauze.size_mm must be 5–200 mm"),
+            "{e}"
+        );
+        let e = error(
+            "Scenario(site: LowerLeg, held_tape: Some((length_mm: 150.0)),\n held_gauze: Some(()))",
+        );
+        assert!(
+            e.starts_with("s.ron:2:2: the gripper holds one thing"),
+            "{e}"
+        );
+        let e = error("Scenario(site: LowerLeg, held_gauze: Some((side_mm: 40.0)))");
+        assert!(e.contains("side_mm"), "unknown fields are refused: {e}");
     }
 
     /// The error's text for a scenario, which must not parse.

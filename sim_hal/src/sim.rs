@@ -20,6 +20,7 @@ use crate::clock::SimClock;
 use crate::contact::{Tissue, sphere_contact};
 use crate::devices::arm::SimArm;
 use crate::devices::camera::{SimCamera, TapeRegion};
+use crate::devices::cutter::SimCutter;
 use crate::devices::force_torque::SimForceTorque;
 use crate::devices::gripper::SimGripper;
 use crate::devices::hand::{Grip, SimHand};
@@ -27,9 +28,10 @@ use crate::devices::inspector::SimInspector;
 use crate::devices::scanner::SimScanner;
 use crate::error::SimError;
 use crate::scenario::{Fault, Scenario};
+use crate::tape::feed::{GRIPPER, HAND};
 use crate::tape::{
-    ADHESION_STREAM, AdhesionField, Dressing, EdgeGeometry, End, NailContact, SimTape, Substrate,
-    SubstrateKind, TapeEdge, TapeMaterial,
+    ADHESION_STREAM, AdhesionField, CutPiece, Dressing, EdgeGeometry, End, NailContact, RollFeed,
+    SimGauze, SimTape, Substrate, SubstrateKind, TapeEdge, TapeMaterial,
 };
 
 /// Control and physics period.
@@ -42,6 +44,8 @@ pub const GRIPPER_RADIUS: f64 = 0.010;
 pub const HAND_TOOL: f64 = 0.18;
 /// Flange to the gripper's pads (Franka Hand TCP, 0.1034 m).
 pub const GRIPPER_TOOL: f64 = 0.1034;
+/// Force the gripper holds a scenario's gauze pad with, N (a light grasp of a soft pad).
+const GAUZE_GRASP: f64 = 10.0;
 /// The F/T sensor sits this far behind the fingertip, along the tool z axis.
 const SENSOR_BEHIND_TIP: f64 = 0.15;
 
@@ -73,6 +77,10 @@ pub struct Sim {
     hand_contact: Option<crate::contact::Contact>,
     /// Net pull of the held strip's spans on the skin at the last step, N.
     tape_load: f64,
+    /// The roll's dispenser: its tape and blade (a roll scenario only).
+    cutter: Option<SimCutter>,
+    /// Whether the gripper was closed at the last step.
+    gripper_was_closed: bool,
 }
 
 impl Sim {
@@ -213,6 +221,8 @@ impl Sim {
                 .map_err(|e| bad("noise.ft_torque_nm", e))?,
             hand_contact: None,
             tape_load: 0.0,
+            cutter: None,
+            gripper_was_closed: false,
             anatomy,
             scenario,
         };
@@ -266,9 +276,29 @@ impl Sim {
             sim.inspector.dressing =
                 Some(Dressing::new(2.0 * e.half_width(), m.membrane_stiffness()));
         }
+        // A roll stands in a dispenser: its tape comes off by the lifted end and its
+        // blade cuts it (`tape/feed.rs`, `devices/cutter.rs`), Micropore's E·h.
+        if let Some((roll, arc)) = roll {
+            let eh = TapeMaterial::default().membrane_stiffness();
+            let material = TapeMaterial {
+                width: roll.width(),
+                axial_stiffness: eh * roll.width(),
+                ..TapeMaterial::default()
+            };
+            let feed = RollFeed::new(arc, roll.width(), eh, substrate.adhesion_energy);
+            sim.cutter = Some(SimCutter::new(roll.blade(arc.axis_point), feed, material));
+        }
+        // A gauze pad in the closed gripper, to let go onto the wound (`tape/gauze.rs`).
+        if let Some(g) = sim.scenario.held_gauze {
+            sim.gripper.closed = true;
+            sim.gripper.force = GAUZE_GRASP;
+            sim.gripper_was_closed = true;
+            sim.inspector.gauze = Some(SimGauze::new(g.size_mm * 1e-3));
+        }
         if let Some(t) = sim.scenario.held_tape {
             sim.hand.pinch();
             sim.gripper.closed = true;
+            sim.gripper.holds_strip = true;
             let material = TapeMaterial {
                 width: t.width_mm * 1e-3,
                 ..TapeMaterial::default()
@@ -355,6 +385,50 @@ impl Sim {
         self.inspector.edge.as_ref()
     }
 
+    /// The roll's tape coming off it (unwinding, holders, cuts); `None` without a roll.
+    /// For evaluations: skills see only the arms' forces and the F/T sensor.
+    pub fn roll_feed(&self) -> Option<&RollFeed> {
+        self.cutter.as_ref().map(|c| &c.feed)
+    }
+
+    /// Tape off the roll, from its free end to where it leaves the roll, m; `None` without
+    /// a roll. It starts at the nail's lifted length once the tape is grasped, grows as
+    /// the roll unwinds, and a cut leaves what hangs from the roll to the cut.
+    pub fn unwound_length(&self) -> Option<f64> {
+        self.roll_feed().map(|f| f.unwound())
+    }
+
+    /// Tension of the span from the roll to its innermost holder at the last step, N (0
+    /// when slack or not held).
+    pub fn unwind_tension(&self) -> f64 {
+        self.roll_feed().map_or(0.0, |f| f.tension())
+    }
+
+    /// Whether the gripper holds tape: the roll's span, or a fresh strip's end.
+    pub fn gripper_holds_tape(&self) -> bool {
+        self.gripper.closed
+            && (self.gripper.holds_strip
+                || self
+                    .roll_feed()
+                    .is_some_and(|f| f.held_at(GRIPPER).is_some()))
+    }
+
+    /// The dispenser blade's point, world frame; `None` without a roll.
+    pub fn blade(&self) -> Option<Vec3> {
+        self.cutter.as_ref().map(|c| c.blade)
+    }
+
+    /// The piece the last cut took off the roll (its true lengths, m); `None` before a cut.
+    pub fn cut_piece(&self) -> Option<CutPiece> {
+        self.cutter.as_ref().and_then(|c| c.last_cut())
+    }
+
+    /// The gauze pad the gripper held (`Scenario::held_gauze`): its size and, once let go,
+    /// where its grid points lie; `None` without one. For evaluations.
+    pub fn gauze(&self) -> Option<&SimGauze> {
+        self.inspector.gauze.as_ref()
+    }
+
     /// Every number that describes the world's state, for determinism checks.
     pub fn snapshot(&self) -> Vec<f64> {
         let mut out = Vec::new();
@@ -370,6 +444,8 @@ impl Sim {
         }
         out.extend(self.lifted_length());
         out.push(self.peel_tension());
+        out.extend(self.unwound_length());
+        out.push(self.unwind_tension());
         out.push(self.clock.now().as_secs_f64());
         out
     }
@@ -387,10 +463,12 @@ impl Sim {
     /// that end's flap and a held flap peels the dressing, and the pulls go to the arms
     /// for their next step.
     fn step_tape(&mut self) {
+        self.take_cut_strip();
+        self.drop_gauze();
         let grips = self.grips();
         let held = [
             self.hand.holds_strip().then_some(grips[0]),
-            self.gripper.closed.then_some(grips[1]),
+            (self.gripper.closed && self.gripper.holds_strip).then_some(grips[1]),
         ];
         let contacts = [
             self.hand_arm
@@ -448,10 +526,77 @@ impl Sim {
         };
         // The held flap pulls the hand like a held strip's span: force and stiffness.
         let (flap, flap_stiffness) = self.peel_dressing();
-        self.hand_arm.tape_force = pulls[0] + flap;
-        self.gripper_arm.tape_force = pulls[1];
-        self.hand_arm.tape_stiffness = stiff[0] + flap_stiffness;
-        self.gripper_arm.tape_stiffness = stiff[1];
+        // The roll's tape pulls whichever of the hand and the gripper hold it.
+        let (feed, feed_stiffness) = self.feed_roll();
+        self.hand_arm.tape_force = pulls[0] + flap + feed[0];
+        self.gripper_arm.tape_force = pulls[1] + feed[1];
+        self.hand_arm.tape_stiffness = stiff[0] + flap_stiffness + feed_stiffness[0];
+        self.gripper_arm.tape_stiffness = stiff[1] + feed_stiffness[1];
+    }
+
+    /// The gripper opening lets the gauze pad go where its pads are (`tape/gauze.rs`).
+    fn drop_gauze(&mut self) {
+        if self.gripper.closed {
+            return;
+        }
+        let pads = self.grips()[1];
+        let frame = self.gripper_arm.tool();
+        if let Some(g) = self.inspector.gauze.as_mut().filter(|g| !g.released()) {
+            g.release(&self.skin, &pads, &frame, &self.anatomy.wound);
+        }
+    }
+
+    /// A strip the cutter made at the last cut becomes the newest held strip, the hand
+    /// holding its start and the gripper its end, as a placement scenario's.
+    fn take_cut_strip(&mut self) {
+        let Some((tape, held)) = self.cutter.as_mut().and_then(|c| c.fresh.take()) else {
+            return;
+        };
+        if held[0] && self.hand.closed() {
+            self.hand.grip = Grip::Strip;
+        } else if self.hand.grip == Grip::Flap {
+            self.hand.grip = Grip::Empty;
+        }
+        self.gripper.holds_strip = held[1] && self.gripper.closed;
+        self.inspector.tapes.push(tape);
+        self.inspector.peak.push(0.0);
+    }
+
+    /// The roll's tape: the pinch and the gripper grasp it as they close near it (a miss
+    /// elsewhere), the roll unwinds under their pull, a pull above what one holds slips
+    /// it out. Returns the pull on each arm's tool (hand, gripper) and its stiffness.
+    fn feed_roll(&mut self) -> ([Vec3; 2], [nalgebra::Matrix3<f64>; 2]) {
+        let zero = ([Vec3::zeros(); 2], [nalgebra::Matrix3::zeros(); 2]);
+        let gripper_closed = self.gripper.closed;
+        let gripper_just_closed = gripper_closed && !self.gripper_was_closed;
+        self.gripper_was_closed = gripper_closed;
+        let (Some(cutter), Some(edge)) = (&mut self.cutter, &self.inspector.edge) else {
+            return zero;
+        };
+        let feed = &mut cutter.feed;
+        let pinch = self.hand.pinch_point(self.hand_arm.pad);
+        let pads = {
+            let t = self.gripper_arm.tool();
+            t.translation.vector + t.rotation * Vec3::z() * self.gripper_arm.pad
+        };
+        if self.hand.just_closed && self.hand.grip == Grip::Empty && feed.grasp(HAND, edge, &pinch)
+        {
+            self.hand.grip = Grip::Flap;
+        }
+        if gripper_just_closed && !self.gripper.holds_strip {
+            feed.grasp(GRIPPER, edge, &pads);
+        }
+        let points = [
+            self.hand.holds_flap().then_some(pinch),
+            gripper_closed.then_some(pads),
+        ];
+        let capacity = [self.hand.hold_capacity(), self.gripper.hold_capacity()];
+        let holding = feed.step(points, capacity, PERIOD.as_secs_f64());
+        if self.hand.grip == Grip::Flap && !holding[HAND] {
+            // Slipped out: the fingers close on nothing.
+            self.hand.grip = Grip::Empty;
+        }
+        (feed.forces(), feed.stiffness())
     }
 
     /// The pinch's grasp of the dressing's flap: taken as the fingers close near it (a
@@ -588,6 +733,13 @@ impl Hal for Sim {
     }
     fn tape_inspector(&mut self) -> Result<&mut dyn hal::TapeInspector, HalError> {
         Ok(&mut self.inspector)
+    }
+    /// The roll's dispenser blade; a missing device without a roll.
+    fn cutter(&mut self) -> Result<&mut dyn hal::Cutter, HalError> {
+        match &mut self.cutter {
+            Some(c) => Ok(c),
+            None => Err(HalError::MissingDevice("cutter")),
+        }
     }
     fn clock(&self) -> &dyn Clock {
         &self.clock

@@ -12,6 +12,7 @@ pub mod detach;
 pub mod dressing;
 pub mod motion;
 pub mod placement;
+pub mod roll;
 pub mod sensing;
 pub mod tape;
 
@@ -38,6 +39,10 @@ pub fn register(registry: &mut Registry<Robot>) -> Result<(), RegistryError> {
     detach::scratch_tape_edge::register(registry)?;
     dressing::grasp_tape::register(registry)?;
     dressing::peel_dressing::register(registry)?;
+    dressing::place_gauze::register(registry)?;
+    roll::pull_tape::register(registry)?;
+    roll::grip_span::register(registry)?;
+    roll::cut_tape::register(registry)?;
     Ok(())
 }
 

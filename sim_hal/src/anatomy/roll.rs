@@ -9,7 +9,9 @@
 //! over the top and on round the roll (so a nail coming from +x meets the end's step,
 //! and the bare surface beyond the end is the layer below). The roll is modelled as
 //! rigid: its layers are wound on a core and the contact model uses the `Roll`
-//! substrate's 5 MPa (`tape/edge.rs`).
+//! substrate's 5 MPa (`tape/edge.rs`). It stands in a dispenser that lets it turn
+//! freely on a spindle and carries a blade ([`TapeRoll::blade`]): taking tape off it and
+//! cutting a strip is `tape/feed.rs`.
 
 use std::f64::consts::TAU;
 
@@ -37,6 +39,15 @@ pub struct TapeRoll {
     /// labels as tape, mm (default 60; at most one turn is labelled).
     #[serde(default = "default_free_arc")]
     pub free_arc_mm: f64,
+    /// How far the dispenser's blade stands out from the roll's surface, mm (default 30;
+    /// 5–200): its point lies that far out along the radial direction at the free end, at
+    /// the middle of the width ([`TapeRoll::blade`], `devices/cutter.rs`).
+    #[serde(default = "default_blade")]
+    pub blade_mm: f64,
+}
+
+fn default_blade() -> f64 {
+    30.0
 }
 
 fn default_width() -> f64 {
@@ -61,7 +72,17 @@ impl TapeRoll {
             radius_mm,
             width_mm: default_width(),
             free_arc_mm: default_free_arc(),
+            blade_mm: default_blade(),
         }
+    }
+
+    /// The dispenser blade's point for the roll under `at`: [`TapeRoll::blade_mm`] out
+    /// from the surface along the radial direction at the free end (20° past the top
+    /// towards +x), at the middle of the width.
+    pub fn blade(&self, at: Vec3) -> Vec3 {
+        let arc = self.arc(at);
+        let radial = (arc.point(0.0, 0.0) - arc.axis_point) / arc.radius;
+        arc.axis_point + radial * (arc.radius + self.blade_mm * 1e-3)
     }
 
     /// Radius, m.

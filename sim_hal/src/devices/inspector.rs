@@ -1,18 +1,20 @@
 //! The tape inspection: reads the tape model, which it owns.
 
-use hal::{DressingReport, HalError, Health, StripReport, TapeInspector};
+use hal::{DressingReport, GauzeReport, HalError, Health, StripReport, TapeInspector};
 
-use crate::tape::{Dressing, SimTape, TapeEdge};
+use crate::tape::{Dressing, SimGauze, SimTape, TapeEdge};
 
 /// Every strip in the world and the largest force each put on the skin, the free end of
 /// the first strip lying on the skin (which a nail can lift), and that strip as the
-/// dressing a hand peels off by its lifted end (not on a roll).
+/// dressing a hand peels off by its lifted end (not on a roll), and the gauze pad the
+/// gripper lets go onto the wound.
 #[derive(Debug, Default)]
 pub struct SimInspector {
     pub(crate) tapes: Vec<SimTape>,
     pub(crate) peak: Vec<f64>,
     pub(crate) edge: Option<TapeEdge>,
     pub(crate) dressing: Option<Dressing>,
+    pub(crate) gauze: Option<SimGauze>,
 }
 
 impl SimInspector {
@@ -40,6 +42,10 @@ impl TapeInspector for SimInspector {
     }
     fn dressing(&mut self) -> Result<Option<DressingReport>, HalError> {
         Ok(self.dressing_report())
+    }
+    /// The pad once it lies on the skin (`tape/gauze.rs`).
+    fn gauze(&mut self) -> Result<Option<GauzeReport>, HalError> {
+        Ok(self.gauze.as_ref().and_then(|g| g.report()))
     }
     fn health(&self) -> Health {
         Health::Ok

@@ -2,6 +2,7 @@
 
 pub mod arm;
 pub mod camera;
+pub mod cutter;
 pub mod force_torque;
 pub mod gripper;
 pub mod hand;

@@ -1,7 +1,9 @@
 //! Simulated tape on the true skin: strips placed by two grips (below), and a strip's
 //! end lifted by a nail (`edge.rs`, for tape initial detachment), on skin or round a roll
 //! (`geometry.rs`), with an adhesion energy that varies along the tape (`adhesion.rs`);
-//! the dressing then peeled off by that end (`dressing.rs`). Kendall's peel law, its rate
+//! the dressing then peeled off by that end (`dressing.rs`), and tape taken off a roll by
+//! that end, unwound and cut into a fresh strip (`feed.rs`); a gauze pad let go onto the wound
+//! (`gauze.rs`). Kendall's peel law, its rate
 //! dependence and the peel angle, which all of them use, are in `peel.rs`.
 //!
 //! A strip is a chain of 1 mm elements between the two grips. Nothing sticks in the air:
@@ -34,6 +36,8 @@
 mod adhesion;
 mod dressing;
 mod edge;
+pub mod feed;
+mod gauze;
 mod geometry;
 mod material;
 pub mod peel;
@@ -45,6 +49,8 @@ pub use adhesion::{
 };
 pub use dressing::{Dressing, FLAP_RAISE, GRASP_REACH, MIN_FLAP, PAD_FRICTION};
 pub use edge::{NailContact, Substrate, SubstrateKind, TapeEdge};
+pub use feed::{CUT_REACH, CutPiece, RollFeed, SPINDLE_TORQUE, Severed};
+pub use gauze::SimGauze;
 pub use geometry::{EdgeGeometry, Local, RollArc};
 pub use material::{HeldTape, TapeMaterial};
 pub use strip::{ElementState, End, SimTape};

@@ -4,7 +4,8 @@
 //!    flap at `depth_mm` from the tape's end, then down onto it at 5 mm/s.
 //! 2. Thumb and index close to `angle` with a force limit of `force` N.
 //! 3. No pinch force (the fingers closed on nothing): `miss`.
-//! 4. The F/T is zeroed and the hand pulls `pull_mm` straight up: the flap must pull back
+//! 4. The hand pulls `pull_mm` straight up (the F/T was zeroed above the flap, in free air):
+//!    the flap must pull back
 //!    with at least `min_pull_force` N and the pinch must still feel it; otherwise `slip`.
 //!
 //! The flap's geometry comes from AlignFingertip (`tape_end`, `inward`, `normal`) and
@@ -124,6 +125,12 @@ impl GraspTape {
                 if progress(cx, ArmId::Hand)?.is_none() {
                     return Ok(Some(phase));
                 }
+                // Zeroed in free air: at the flap the pad may press on the surface, and the
+                // test pull must read the tape's pull alone.
+                cx.world
+                    .force_torque()
+                    .and_then(|ft| ft.bias())
+                    .map_err(fail::hal)?;
                 let normal = read(cx, &self.normal, point)?.normalize();
                 let pad = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.pad();
                 let down = Self::tool_at(cx, grip + normal * pad)?;
@@ -158,10 +165,6 @@ impl GraspTape {
                         "thumb and index closed on nothing: no flap between them",
                     ));
                 }
-                cx.world
-                    .force_torque()
-                    .and_then(|ft| ft.bias())
-                    .map_err(fail::hal)?;
                 let normal = read(cx, &self.normal, point)?.normalize();
                 let pull = read(cx, &self.pull_mm, in_range(0.5, 20.0, "mm"))? * 1e-3;
                 let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;

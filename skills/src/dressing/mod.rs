@@ -1,7 +1,8 @@
-//! Removing the old dressing once its tape's end is lifted: grasp the flap, peel the tape
-//! and the gauze under it off the skin.
+//! The dressing itself: grasp the lifted flap, peel the old tape and the gauze under it
+//! off the skin, and put a fresh gauze pad on the wound.
 
 pub mod grasp_tape;
 pub mod peel_dressing;
+pub mod place_gauze;
 
-mod pinch;
+pub(crate) mod pinch;

@@ -1,0 +1,239 @@
+//! PlaceGauze: put the gauze pad the gripper holds flat on the wound.
+//!
+//! The skin is scanned for its normal n at `at` (the wound, e.g. ScanWound's `at`); the
+//! gripper arm brings the pad, pads facing the skin (tool z = −n), 5 cm above the wound,
+//! comes down along −n at 1 cm/s until the pad is `release_mm` above the scanned skin,
+//! opens, and backs off 5 cm. Where the robot can inspect the result (the simulator's tape
+//! inspection stands for a look by the scene camera), it writes the pad's offset from the
+//! wound (mm), its tilt (°) and the share lying flat, and fails with `misplaced` when the
+//! offset exceeds `max_offset_mm` or less than 80 % lies flat. Failure codes: `misplaced`,
+//! `scan`, `unreachable`, `safety`, `stopped`, `hal`, `port`.
+
+use std::sync::Arc;
+
+use bt_core::{
+    BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, Output, PortBindings,
+    PortSpec, PortType, Registry, RegistryError, Status,
+};
+use hal::{ArmCommand, ArmId, Pose, Vec3};
+use nalgebra::{Rotation3, UnitQuaternion};
+
+use crate::Robot;
+use crate::fail::{self, check_literal, in_range, point, read};
+use crate::motion::straight::{progress, straight};
+
+/// Node type name in tree files.
+pub const NAME: &str = "PlaceGauze";
+
+const ABOVE: f64 = 0.05;
+const TRAVEL: f64 = 0.05;
+const DESCENT: f64 = 0.01;
+/// Least share of the pad that must lie on the skin.
+const MIN_FLAT: f64 = 0.8;
+
+#[derive(Clone, Copy, Debug)]
+enum Phase {
+    Above { at: Vec3, n: Vec3 },
+    Down { n: Vec3 },
+    Released,
+}
+
+struct PlaceGauze {
+    at: Input<Arc<[f64]>>,
+    release_mm: Input<f64>,
+    max_offset_mm: Input<f64>,
+    offset_mm: Output<f64>,
+    tilt_deg: Output<f64>,
+    flat: Output<f64>,
+    phase: Option<Phase>,
+}
+
+/// The gripper's tool pose with its pads `lift` above `p` along `n`, facing the skin.
+fn facing(p: Vec3, n: Vec3, pad: f64, lift: f64, current: &UnitQuaternion<f64>) -> Pose {
+    let z = -n;
+    // Keep the tool's x as it was, in the plane square to the normal.
+    let x0 = current * Vec3::x();
+    let x = (x0 - z * x0.dot(&z))
+        .try_normalize(1e-6)
+        .unwrap_or_else(|| z.cross(&Vec3::y()).normalize());
+    let r = Rotation3::from_basis_unchecked(&[x, z.cross(&x), z]);
+    Pose::from_parts(
+        (p + n * (pad + lift)).into(),
+        UnitQuaternion::from_rotation_matrix(&r),
+    )
+}
+
+impl PlaceGauze {
+    fn step(&mut self, cx: &mut Ctx<'_, Robot>, phase: Phase) -> Result<Option<Phase>, Failure> {
+        if progress(cx, ArmId::Gripper)?.is_none() {
+            return Ok(Some(phase));
+        }
+        let arm = cx.world.arm(ArmId::Gripper).map_err(fail::hal)?;
+        let (pad, tool) = (arm.pad(), arm.state().tool);
+        match phase {
+            Phase::Above { at, n } => {
+                let release = read(cx, &self.release_mm, in_range(0.0, 20.0, "mm"))? * 1e-3;
+                let down = facing(at, n, pad, release, &tool.rotation);
+                straight(cx, ArmId::Gripper, down, DESCENT, "the pad's descent")?;
+                Ok(Some(Phase::Down { n }))
+            }
+            Phase::Down { n } => {
+                cx.world
+                    .gripper()
+                    .and_then(|g| g.open())
+                    .map_err(fail::hal)?;
+                let up =
+                    Pose::from_parts((tool.translation.vector + n * ABOVE).into(), tool.rotation);
+                straight(cx, ArmId::Gripper, up, TRAVEL, "backing off")?;
+                Ok(Some(Phase::Released))
+            }
+            Phase::Released => {
+                let report = cx
+                    .world
+                    .tape_inspector()
+                    .and_then(|i| i.gauze())
+                    .ok()
+                    .flatten();
+                let Some(r) = report else {
+                    cx.log("gauze released (no inspection to check it)");
+                    return Ok(None);
+                };
+                let max = read(cx, &self.max_offset_mm, in_range(0.0, 100.0, "mm"))?;
+                cx.set(&self.offset_mm, r.offset * 1e3)?;
+                cx.set(&self.tilt_deg, r.tilt.to_degrees())?;
+                cx.set(&self.flat, r.flat)?;
+                cx.log(&format!(
+                    "gauze {:.1} mm from the wound, tilted {:.1}°, {:.0} % flat",
+                    r.offset * 1e3,
+                    r.tilt.to_degrees(),
+                    r.flat * 100.0
+                ));
+                if r.offset * 1e3 > max || r.flat < MIN_FLAT {
+                    return Err(Failure::new(
+                        "misplaced",
+                        format!(
+                            "the pad lies {:.1} mm from the wound with {:.0} % flat (at most \
+                             {max:.1} mm, at least {:.0} %)",
+                            r.offset * 1e3,
+                            r.flat * 100.0,
+                            MIN_FLAT * 100.0
+                        ),
+                    ));
+                }
+                Ok(None)
+            }
+        }
+    }
+}
+
+impl Leaf<Robot> for PlaceGauze {
+    fn on_start(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
+        self.phase = None;
+        let at = read(cx, &self.at, point)?;
+        read(cx, &self.release_mm, in_range(0.0, 20.0, "mm"))?;
+        if let Some(why) = cx.world.safety_fault() {
+            return Err(Failure::new("safety", format!("motion refused: {why}")));
+        }
+        let skin = cx
+            .world
+            .scanner()
+            .and_then(|s| s.scan())
+            .map_err(|e| Failure::new("scan", e.to_string()))?;
+        let near = skin.closest(&at);
+        let (at, n) = (near.point, near.normal);
+        let arm = cx.world.arm(ArmId::Gripper).map_err(fail::hal)?;
+        let (pad, tool) = (arm.pad(), arm.state().tool);
+        let above = facing(at, n, pad, ABOVE, &tool.rotation);
+        straight(cx, ArmId::Gripper, above, TRAVEL, "over the wound")?;
+        self.phase = Some(Phase::Above { at, n });
+        Ok(Status::Running)
+    }
+
+    fn on_running(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
+        let Some(phase) = self.phase.take() else {
+            return Err(Failure::new("stopped", "no placement in progress"));
+        };
+        match self.step(cx, phase)? {
+            Some(next) => {
+                self.phase = Some(next);
+                Ok(Status::Running)
+            }
+            None => Ok(Status::Success),
+        }
+    }
+
+    fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
+        if self.phase.take().is_some()
+            && let Err(e) = cx
+                .world
+                .arm(ArmId::Gripper)
+                .and_then(|a| a.command(ArmCommand::Hold))
+        {
+            cx.log(&format!("halted, but the gripper arm refused to hold: {e}"));
+        }
+    }
+}
+
+fn build(p: &PortBindings<'_>) -> Result<PlaceGauze, BuildError> {
+    check_literal(p, "at", point)?;
+    check_literal(p, "release_mm", in_range(0.0, 20.0, "mm"))?;
+    check_literal(p, "max_offset_mm", in_range(0.0, 100.0, "mm"))?;
+    Ok(PlaceGauze {
+        at: p.input("at")?,
+        release_mm: p.input("release_mm")?,
+        max_offset_mm: p.input("max_offset_mm")?,
+        offset_mm: p.output("offset_mm")?,
+        tilt_deg: p.output("tilt_deg")?,
+        flat: p.output("flat")?,
+        phase: None,
+    })
+}
+
+/// The PlaceGauze manifest.
+pub fn manifest() -> NodeManifest {
+    NodeManifest::action(
+        NAME,
+        "Puts the gauze pad the gripper holds flat on the wound at `at`: pads facing the \
+         scanned skin, down to `release_mm` above it, opens, backs off. Writes the pad's \
+         offset from the wound, its tilt and the share lying flat; fails with `misplaced` \
+         beyond `max_offset_mm` or under 80 % flat.",
+    )
+    .asynchronous()
+    .port(PortSpec::input("at", PortType::FloatList, "The wound [x, y, z], m.").required())
+    .port(
+        PortSpec::input(
+            "release_mm",
+            PortType::Float,
+            "Height above the skin the pad is let go at, mm.",
+        )
+        .default(2.0),
+    )
+    .port(
+        PortSpec::input(
+            "max_offset_mm",
+            PortType::Float,
+            "Largest accepted offset from the wound, mm.",
+        )
+        .default(5.0),
+    )
+    .port(PortSpec::output(
+        "offset_mm",
+        PortType::Float,
+        "The pad's centre from the wound, mm.",
+    ))
+    .port(PortSpec::output(
+        "tilt_deg",
+        PortType::Float,
+        "The pad's tilt against the skin, °.",
+    ))
+    .port(PortSpec::output(
+        "flat",
+        PortType::Float,
+        "Share of the pad lying on the skin, 0–1.",
+    ))
+}
+
+/// Register PlaceGauze.
+pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
+    r.register(manifest(), build)
+}
