@@ -33,7 +33,7 @@ use super::end_line::end_line;
 use super::polyline::Pixel;
 use crate::Robot;
 use crate::fail::{self, check_literal, point, positive_force, read};
-use crate::motion::straight::{progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight};
 
 /// Node type name in tree files.
 pub const NAME: &str = "AlignFingertip";
@@ -319,13 +319,8 @@ impl Leaf<Robot> for AlignFingertip {
     }
 
     fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
-        if self.phase.take().is_some()
-            && let Err(e) = cx
-                .world
-                .arm(ArmId::Hand)
-                .and_then(|a| a.command(ArmCommand::Hold))
-        {
-            cx.log(&format!("halted, but the hand arm refused to hold: {e}"));
+        if self.phase.take().is_some() {
+            hold_on_halt(cx, ArmId::Hand);
         }
     }
 }

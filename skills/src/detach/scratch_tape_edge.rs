@@ -43,6 +43,7 @@ use super::scratch::{
 };
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
+use crate::motion::straight::hold_on_halt;
 
 /// Node type name in tree files.
 pub const NAME: &str = "ScratchTapeEdge";
@@ -438,13 +439,8 @@ impl Leaf<Robot> for ScratchTapeEdge {
     }
 
     fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
-        if self.run.take().is_some()
-            && let Err(e) = cx
-                .world
-                .arm(ArmId::Hand)
-                .and_then(|a| a.command(ArmCommand::Hold))
-        {
-            cx.log(&format!("halted, but the hand arm refused to hold: {e}"));
+        if self.run.take().is_some() {
+            hold_on_halt(cx, ArmId::Hand);
         }
     }
 }

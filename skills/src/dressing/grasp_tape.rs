@@ -20,12 +20,12 @@ use bt_core::{
     BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, Output, PortBindings,
     PortSpec, PortType, Registry, RegistryError, Status,
 };
-use hal::{ArmCommand, ArmId, Pose, Vec3};
+use hal::{ArmId, Pose, Vec3};
 
 use super::pinch::{HELD, UNITS_PER_N, pinch_force, set_pinch};
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
-use crate::motion::straight::{progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight};
 
 /// Node type name in tree files.
 pub const NAME: &str = "GraspTape";
@@ -241,13 +241,8 @@ impl Leaf<Robot> for GraspTape {
     }
 
     fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
-        if self.phase.take().is_some()
-            && let Err(e) = cx
-                .world
-                .arm(ArmId::Hand)
-                .and_then(|a| a.command(ArmCommand::Hold))
-        {
-            cx.log(&format!("halted, but the hand arm refused to hold: {e}"));
+        if self.phase.take().is_some() {
+            hold_on_halt(cx, ArmId::Hand);
         }
     }
 }

@@ -34,7 +34,7 @@ use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, Vec
 
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
-use crate::motion::straight::{progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight};
 
 /// Node type name in tree files.
 pub const NAME: &str = "PeelDressing";
@@ -334,13 +334,8 @@ impl Leaf<Robot> for PeelDressing {
     }
 
     fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
-        if self.peel.take().is_some()
-            && let Err(e) = cx
-                .world
-                .arm(ArmId::Hand)
-                .and_then(|a| a.command(ArmCommand::Hold))
-        {
-            cx.log(&format!("halted, but the hand arm refused to hold: {e}"));
+        if self.peel.take().is_some() {
+            hold_on_halt(cx, ArmId::Hand);
         }
     }
 }

@@ -67,3 +67,15 @@ pub(crate) fn progress(cx: &mut Ctx<'_, Robot>, arm: ArmId) -> Result<Option<Mot
         done => Ok(Some(done)),
     }
 }
+
+/// What a halted node that moved `arm` does: hold the arm where it is (a refusal is
+/// logged, since a halt cannot fail).
+pub(crate) fn hold_on_halt(cx: &mut Ctx<'_, Robot>, arm: ArmId) {
+    if let Err(e) = cx.world.arm(arm).and_then(|a| a.command(ArmCommand::Hold)) {
+        let name = match arm {
+            ArmId::Hand => "hand",
+            ArmId::Gripper => "gripper",
+        };
+        cx.log(&format!("halted, but the {name} arm refused to hold: {e}"));
+    }
+}

@@ -13,12 +13,12 @@ use bt_core::{
     BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, PortBindings, PortSpec,
     PortType, Registry, RegistryError, Status,
 };
-use hal::{ArmCommand, ArmId, Pose, Vec3};
+use hal::{ArmId, Pose, Vec3};
 use nalgebra::{Rotation3, UnitQuaternion};
 
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, read};
-use crate::motion::straight::{progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight};
 
 /// Node type name in tree files.
 pub const NAME: &str = "GripSpan";
@@ -120,13 +120,8 @@ impl Leaf<Robot> for GripSpan {
     }
 
     fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
-        if self.phase.take().is_some()
-            && let Err(e) = cx
-                .world
-                .arm(ArmId::Gripper)
-                .and_then(|a| a.command(ArmCommand::Hold))
-        {
-            cx.log(&format!("halted, but the gripper arm refused to hold: {e}"));
+        if self.phase.take().is_some() {
+            hold_on_halt(cx, ArmId::Gripper);
         }
     }
 }

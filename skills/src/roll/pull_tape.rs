@@ -14,12 +14,12 @@ use bt_core::{
     BuildError, Ctx, Failure, Input, Leaf, NodeManifest, NodeResult, Output, PortBindings,
     PortSpec, PortType, Registry, RegistryError, Status,
 };
-use hal::{ArmCommand, ArmId, Pose, Vec3};
+use hal::{ArmId, Pose, Vec3};
 
 use crate::Robot;
 use crate::dressing::pinch::{HELD, pinch_force};
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
-use crate::motion::straight::{progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight};
 
 /// Node type name in tree files.
 pub const NAME: &str = "PullTape";
@@ -98,13 +98,8 @@ impl Leaf<Robot> for PullTape {
     }
 
     fn on_halted(&mut self, cx: &mut Ctx<'_, Robot>) {
-        if self.from.take().is_some()
-            && let Err(e) = cx
-                .world
-                .arm(ArmId::Hand)
-                .and_then(|a| a.command(ArmCommand::Hold))
-        {
-            cx.log(&format!("halted, but the hand arm refused to hold: {e}"));
+        if self.from.take().is_some() {
+            hold_on_halt(cx, ArmId::Hand);
         }
     }
 }
