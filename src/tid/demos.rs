@@ -50,7 +50,8 @@ pub fn record_episode(plan: &DemoPlan, i: u32) -> Result<Episode, TidError> {
         scenario: spec.scenario.name().into(),
         seed: spec.seed,
         expert: plan.expert.name().into(),
-        period_s: 0.05,
+        // The attempt's tree leaves ScratchTapeEdge's period at its default.
+        period_s: skills::detach::scratch_tape_edge::DEFAULT_PERIOD.as_secs_f64(),
         erl_mm: outcome.attempts.first().map_or(0.0, |a| a.erl_mm),
         steps,
     })

@@ -9,6 +9,13 @@ use crate::types::Pose;
 /// Degrees of freedom of an Inspire RH56 hand.
 pub const HAND_DOFS: usize = 6;
 
+/// The DOFs (indices into [`HandUnits`]) that pinch a tape between them: index (DOF 4)
+/// and thumb bend (DOF 5).
+pub const PINCH_DOFS: [usize; 2] = [3, 4];
+
+/// Newtons per hand force unit (0–1000 ≈ 0–10 N).
+pub const NEWTONS_PER_FORCE_UNIT: f64 = 0.01;
+
 /// Angle or force targets in the hand's units, 0–1000 per DOF (RH56 convention: angle
 /// 1000 = open, 0 = closed; force 0–1000 ≈ 0–10 N at the fingertip).
 pub type HandUnits = [u16; HAND_DOFS];

@@ -17,7 +17,10 @@ pub use clock::Clock;
 pub use cutter::Cutter;
 pub use force_torque::ForceTorque;
 pub use gripper::Gripper;
-pub use hand::{Finger, HAND_DOFS, Hand, HandUnits, check_units, fingertip_offset};
+pub use hand::{
+    Finger, HAND_DOFS, Hand, HandUnits, NEWTONS_PER_FORCE_UNIT, PINCH_DOFS, check_units,
+    fingertip_offset,
+};
 pub use health::Health;
 pub use scanner::SurfaceScanner;
 pub use tape_inspector::{DressingReport, GauzeReport, StripReport, TapeInspector};

@@ -15,7 +15,9 @@
 //!   tension of 2·μ·F_pinch (μ = 0.5, [`crate::tape::PAD_FRICTION`]); pulled harder, the
 //!   tape slips out and the hand holds nothing.
 
-use hal::device::{HAND_DOFS, HandUnits, check_units, fingertip_offset};
+use hal::device::{
+    HAND_DOFS, HandUnits, NEWTONS_PER_FORCE_UNIT, PINCH_DOFS, check_units, fingertip_offset,
+};
 use hal::{Finger, HalError, Hand, Health, Pose, Vec3};
 
 use crate::tape::PAD_FRICTION;
@@ -24,12 +26,8 @@ use crate::tape::PAD_FRICTION;
 /// sheet), as units per second.
 const SPEED: f64 = 1000.0 / 0.8;
 
-/// The DOFs that pinch a tape end: index (4) and thumb bend (5).
-const PINCH: [usize; 2] = [3, 4];
 /// Below this angle a pinch DOF counts as closed (half travel).
 const CLOSED: f64 = 500.0;
-/// Newtons per force unit: 0–1000 ≈ 0–10 N at the fingertip (RH56 convention).
-const NEWTONS_PER_UNIT: f64 = 0.01;
 
 /// What the pinch holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,7 +69,7 @@ impl SimHand {
 
     /// Close thumb and index on a tape end (already closed, as at the start of a scenario).
     pub(crate) fn pinch(&mut self) {
-        for i in [PINCH[0], PINCH[1]] {
+        for i in [PINCH_DOFS[0], PINCH_DOFS[1]] {
             self.angles[i] = 200.0;
             self.target[i] = 200;
         }
@@ -81,7 +79,7 @@ impl SimHand {
 
     /// Whether thumb and index are closed far enough to pinch a tape (below half travel).
     pub(crate) fn closed(&self) -> bool {
-        PINCH.iter().all(|&i| self.angles[i] < CLOSED)
+        PINCH_DOFS.iter().all(|&i| self.angles[i] < CLOSED)
     }
 
     /// Whether the pinch holds the fresh strip's end.
@@ -96,11 +94,11 @@ impl SimHand {
 
     /// The force the pinch squeezes with, N: the weaker of its two fingers' limits.
     pub(crate) fn pinch_force(&self) -> f64 {
-        let units = PINCH
+        let units = PINCH_DOFS
             .map(|i| self.force_limits[i].min(1000))
             .into_iter()
             .min();
-        f64::from(units.unwrap_or(0)) * NEWTONS_PER_UNIT
+        f64::from(units.unwrap_or(0)) * NEWTONS_PER_FORCE_UNIT
     }
 
     /// The most tension the pinch holds before the tape slips out, N: 2·μ·F_pinch.
@@ -147,7 +145,7 @@ impl Hand for SimHand {
     fn forces(&self) -> HandUnits {
         let mut f = [0; HAND_DOFS];
         if self.grip != Grip::Empty && self.closed() {
-            for i in PINCH {
+            for i in PINCH_DOFS {
                 f[i] = self.force_limits[i].min(1000);
             }
         }

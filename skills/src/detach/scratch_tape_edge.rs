@@ -48,6 +48,9 @@ use crate::motion::straight::hold_on_halt;
 /// Node type name in tree files.
 pub const NAME: &str = "ScratchTapeEdge";
 
+/// The policy step when a tree does not set `period`.
+pub const DEFAULT_PERIOD: Duration = Duration::from_millis(50);
+
 /// Share of the force limit above which the node overrides the policy.
 const GOVERNOR: f64 = 0.8;
 /// Stiffness the governor assumes under position control, N/m (skin-like; on anything
@@ -281,7 +284,9 @@ impl ScratchTapeEdge {
             .inverse_transform_point(&tool.translation.vector.into())
             .coords;
         let cam = cx.world.camera(CameraId::Wrist).map_err(fail::hal)?;
-        let (tape, fingertip) = match cam.frame() {
+        // Only a learned policy and a recording look at the masks; a frame costs a render.
+        let wanted = matches!(run.policy, Policy::Learned(_)) || self.sink.is_some();
+        let (tape, fingertip) = match wanted.then(|| cam.frame()).flatten() {
             Some(f) => (f.tape, f.fingertip),
             None => {
                 let k = cam.intrinsics();
@@ -569,10 +574,7 @@ pub fn manifest() -> NodeManifest {
         )
         .default(0.1),
     )
-    .port(
-        PortSpec::input("period", PortType::Duration, "Policy step.")
-            .default(Duration::from_millis(50)),
-    )
+    .port(PortSpec::input("period", PortType::Duration, "Policy step.").default(DEFAULT_PERIOD))
     .port(
         PortSpec::input("duration", PortType::Duration, "Longest attempt.")
             .default(Duration::from_secs(10)),

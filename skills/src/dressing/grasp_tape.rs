@@ -22,10 +22,12 @@ use bt_core::{
 };
 use hal::{ArmId, Pose, Vec3};
 
-use super::pinch::{HELD, UNITS_PER_N, pinch_force, set_pinch};
+use super::pinch::{HELD, pinch_force, set_pinch};
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
 use crate::motion::straight::{hold_on_halt, progress, straight};
+use crate::sensing::ft_force;
+use hal::device::{NEWTONS_PER_FORCE_UNIT, PINCH_DOFS};
 
 /// Node type name in tree files.
 pub const NAME: &str = "GraspTape";
@@ -111,7 +113,7 @@ impl GraspTape {
         match phase {
             Phase::Opening { since } => {
                 let angles = cx.world.hand().map_err(fail::hal)?.angles();
-                let open = super::pinch::PINCH.iter().all(|&i| angles[i] >= OPEN - 50);
+                let open = PINCH_DOFS.iter().all(|&i| angles[i] >= OPEN - 50);
                 if !open && cx.now().saturating_sub(since) < CLOSING {
                     return Ok(Some(phase));
                 }
@@ -143,7 +145,7 @@ impl GraspTape {
                 }
                 let a = read(cx, &self.angle, angle)?;
                 let f = read(cx, &self.force, pinch_newtons)?;
-                set_pinch(cx, a, (f * UNITS_PER_N).round() as u16)?;
+                set_pinch(cx, a, (f / NEWTONS_PER_FORCE_UNIT).round() as u16)?;
                 Ok(Some(Phase::Closing {
                     grip,
                     since: cx.now(),
@@ -153,9 +155,7 @@ impl GraspTape {
                 let a = read(cx, &self.angle, angle)?;
                 let angles = cx.world.hand().map_err(fail::hal)?.angles();
                 let force = pinch_force(cx)?;
-                let closed = super::pinch::PINCH
-                    .iter()
-                    .all(|&i| angles[i].abs_diff(a) <= 20);
+                let closed = PINCH_DOFS.iter().all(|&i| angles[i].abs_diff(a) <= 20);
                 if force < HELD && !closed && cx.now().saturating_sub(since) < CLOSING {
                     return Ok(Some(phase));
                 }
@@ -180,14 +180,7 @@ impl GraspTape {
                     return Ok(Some(phase));
                 }
                 let min = read(cx, &self.min_pull_force, positive_force)?;
-                let pulled = cx
-                    .world
-                    .force_torque()
-                    .map_err(fail::hal)?
-                    .wrench()
-                    .value
-                    .force
-                    .norm();
+                let pulled = ft_force(cx)?;
                 let force = pinch_force(cx)?;
                 cx.set(&self.pull_force, pulled)?;
                 if force < HELD {

@@ -35,6 +35,7 @@ use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, Vec
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
 use crate::motion::straight::{hold_on_halt, progress, straight};
+use crate::sensing::ft_force;
 
 /// Node type name in tree files.
 pub const NAME: &str = "PeelDressing";
@@ -244,14 +245,7 @@ impl PeelDressing {
         let now = cx.now();
         let dt = now.saturating_sub(p.last).as_secs_f64();
         p.last = now;
-        let tension = cx
-            .world
-            .force_torque()
-            .map_err(fail::hal)?
-            .wrench()
-            .value
-            .force
-            .norm();
+        let tension = ft_force(cx)?;
         let load = tension * p.angle.sin();
         p.peak_force = p.peak_force.max(tension);
         p.peak_load = p.peak_load.max(load);

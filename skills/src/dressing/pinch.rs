@@ -1,17 +1,13 @@
 //! The hand's pinch: index (DOF 4) and thumb bend (DOF 5) close on a tape's flap.
 
 use bt_core::{Ctx, Failure};
-use hal::device::HandUnits;
+use hal::device::{HandUnits, PINCH_DOFS};
 
 use crate::Robot;
 use crate::fail;
 
-/// The DOFs that pinch, by index into the hand's units.
-pub(crate) const PINCH: [usize; 2] = [3, 4];
 /// A pinch force below this reads as nothing held, hand units (0.1 N).
 pub(crate) const HELD: u16 = 10;
-/// Hand force units per newton (0–1000 ≈ 0–10 N).
-pub(crate) const UNITS_PER_N: f64 = 100.0;
 
 /// Set the pinch's two DOFs to `angle` with force limit `force` (hand units), the other
 /// fingers left as they are.
@@ -19,7 +15,7 @@ pub(crate) fn set_pinch(cx: &mut Ctx<'_, Robot>, angle: u16, force: u16) -> Resu
     let hand = cx.world.hand().map_err(fail::hal)?;
     let mut angles: HandUnits = hand.angles();
     let mut limits: HandUnits = [1000; hal::device::HAND_DOFS];
-    for i in PINCH {
+    for i in PINCH_DOFS {
         angles[i] = angle;
         limits[i] = force;
     }
@@ -30,5 +26,5 @@ pub(crate) fn set_pinch(cx: &mut Ctx<'_, Robot>, angle: u16, force: u16) -> Resu
 /// The smaller of the two pinching fingers' forces, hand units.
 pub(crate) fn pinch_force(cx: &mut Ctx<'_, Robot>) -> Result<u16, Failure> {
     let f = cx.world.hand().map_err(fail::hal)?.forces();
-    Ok(PINCH.iter().map(|&i| f[i]).min().unwrap_or(0))
+    Ok(PINCH_DOFS.iter().map(|&i| f[i]).min().unwrap_or(0))
 }

@@ -20,6 +20,7 @@ use crate::Robot;
 use crate::dressing::pinch::{HELD, pinch_force};
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
 use crate::motion::straight::{hold_on_halt, progress, straight};
+use crate::sensing::ft_force;
 
 /// Node type name in tree files.
 pub const NAME: &str = "PullTape";
@@ -69,14 +70,7 @@ impl Leaf<Robot> for PullTape {
         self.from = None;
         let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
         let pulled = (tool.translation.vector - from).norm();
-        let tension = cx
-            .world
-            .force_torque()
-            .map_err(fail::hal)?
-            .wrench()
-            .value
-            .force
-            .norm();
+        let tension = ft_force(cx)?;
         cx.set(&self.pulled_mm, pulled * 1e3)?;
         cx.set(&self.tension, tension)?;
         let min = read(cx, &self.min_tension, positive_force)?;
