@@ -26,4 +26,13 @@ pub enum CliError {
     /// Encoding JSON output failed.
     #[error("cannot write JSON output: {0}")]
     Json(#[from] serde_json::Error),
+    /// The procedure catalog is invalid, located.
+    #[error("{0}")]
+    Catalog(#[from] crate::catalog::CatalogError),
+    /// A procedure's parameters do not fit its tree.
+    #[error("{0}")]
+    Procedure(#[from] crate::catalog::ApplyError),
+    /// A run recording cannot be written or read: the file, and what was expected.
+    #[error("{0}")]
+    Record(#[from] crate::record::RecordError),
 }

@@ -6,14 +6,18 @@
 //! safety envelope, see [`world`]), how time passes ([`runner`]) and how results reach a
 //! person (miette reports, summaries).
 
+pub mod catalog;
 pub mod cli;
 pub mod clock;
 pub mod diagnostics;
 pub mod error;
 pub mod eval;
 pub mod progress;
+pub mod record;
 mod registry;
+pub mod run_report;
 pub mod runner;
+pub mod steps;
 pub mod tid;
 pub mod world;
 

@@ -2,7 +2,9 @@
 
 use std::time::Duration;
 
-use bt_core::{ConsoleObserver, NodeId, NodeInfo, NodeKind, NodeStatus, Observer, Transition};
+use bt_core::{
+    ConsoleObserver, Failure, NodeId, NodeInfo, NodeKind, NodeStatus, Observer, Transition,
+};
 
 /// Prints log lines and leaf transitions, leaving out the returns of finished leaves to
 /// Idle: every parent resets its children when it finishes, and listing those resets
@@ -34,5 +36,15 @@ impl Observer for Progress {
     }
     fn on_log(&mut self, time: Duration, node: NodeId, path: &str, message: &str) {
         self.console.on_log(time, node, path, message);
+    }
+    // Why a step failed matters most when the tree retries it or aborts: the tree keeps
+    // only the last failure's reason.
+    fn on_failure(&mut self, time: Duration, node: NodeId, path: &str, reason: &Failure) {
+        self.console.on_log(
+            time,
+            node,
+            path,
+            &format!("failed: [{}] {}", reason.code, reason.message),
+        );
     }
 }

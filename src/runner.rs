@@ -4,8 +4,13 @@
 //! control loop is stepped until its clock has moved on by `tick` (ten 1 ms steps for
 //! the default 10 ms). The tree reads the robot's clock, so a `Wait("1s")` lasts one
 //! second of the robot's time, and a run is as deterministic as its backend.
+//!
+//! A run can be stopped from outside (Ctrl-C, see [`catch_interrupts`]): the flag is read
+//! once per tick, and the tree is then halted like at the time limit, so that leaves stop
+//! what they started and a recording is finalised.
 
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use bt_core::{Status, Tree};
@@ -57,12 +62,64 @@ pub struct Outcome {
     pub elapsed: Duration,
     /// Wall time the run took.
     pub wall: Duration,
+    /// The stop flag (Ctrl-C) ended the run: the tree was halted while running, and
+    /// `finish` is then [`Finish::StillRunning`].
+    pub interrupted: bool,
+}
+
+/// Set by the Ctrl-C handler of [`catch_interrupts`]; read by [`run_with`].
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Make Ctrl-C (and SIGTERM, SIGHUP) stop runs instead of the process: the first one sets
+/// the flag [`run_with`] reads every tick, which halts the tree and returns; a second one
+/// exits at once (status 130), leaving a recording readable up to its last chunk.
+/// Installing twice is harmless; the error says why the handler could not be installed.
+pub fn catch_interrupts() -> Result<(), String> {
+    static INSTALLED: OnceLock<Result<(), String>> = OnceLock::new();
+    INSTALLED
+        .get_or_init(|| {
+            ctrlc::set_handler(|| {
+                if INTERRUPTED.swap(true, Ordering::SeqCst) {
+                    std::process::exit(130);
+                }
+            })
+            .map_err(|e| e.to_string())
+        })
+        .clone()
+}
+
+/// Whether Ctrl-C has been pressed since [`catch_interrupts`].
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::Relaxed)
 }
 
 /// Tick `tree` against `robot` every `settings.tick` of robot time until the root
 /// finishes, a tick at or after `max_time` still returns Running, or the control loop
 /// fails (in the last two cases the tree is halted, so leaves stop what they started).
 pub fn run(tree: &mut Tree<Robot>, robot: &mut Robot, settings: &Settings) -> Outcome {
+    run_with(tree, robot, settings, &mut |_, _| {})
+}
+
+/// [`run`], calling `on_tick(robot, now)` after every tick (the robot as it was when the
+/// tick read it, at robot time `now`) and once more after a halt; stops early, halting the
+/// tree, when Ctrl-C was pressed after [`catch_interrupts`].
+pub fn run_with(
+    tree: &mut Tree<Robot>,
+    robot: &mut Robot,
+    settings: &Settings,
+    on_tick: &mut dyn FnMut(&mut Robot, Duration),
+) -> Outcome {
+    run_until(tree, robot, settings, &INTERRUPTED, on_tick)
+}
+
+/// [`run_with`], stopped by `stop` instead of Ctrl-C (for tests and embedders).
+pub fn run_until(
+    tree: &mut Tree<Robot>,
+    robot: &mut Robot,
+    settings: &Settings,
+    stop: &AtomicBool,
+    on_tick: &mut dyn FnMut(&mut Robot, Duration),
+) -> Outcome {
     let wall = Instant::now();
     let pace = if settings.realtime {
         Pace::realtime()
@@ -79,25 +136,43 @@ pub fn run(tree: &mut Tree<Robot>, robot: &mut Robot, settings: &Settings) -> Ou
         ticks,
         elapsed: tree.now().saturating_sub(start),
         wall: wall.elapsed(),
+        interrupted: false,
     };
+    // Halting emits transitions too: the observer sees them, then `on_tick` once more.
+    fn halt(
+        tree: &mut Tree<Robot>,
+        robot: &mut Robot,
+        on_tick: &mut dyn FnMut(&mut Robot, Duration),
+        o: Outcome,
+    ) -> Outcome {
+        tree.halt(robot);
+        on_tick(robot, tree.now());
+        o
+    }
     loop {
         let status = tree.tick(robot);
         ticks += 1;
+        on_tick(robot, tree.now());
         if status != Status::Running {
             return end(Finish::Done(status), ticks, tree);
         }
         if tree.now().saturating_sub(start) >= settings.max_time {
             let o = end(Finish::StillRunning, ticks, tree);
-            tree.halt(robot);
-            return o;
+            return halt(tree, robot, on_tick, o);
+        }
+        if stop.load(Ordering::Relaxed) {
+            let o = Outcome {
+                interrupted: true,
+                ..end(Finish::StillRunning, ticks, tree)
+            };
+            return halt(tree, robot, on_tick, o);
         }
         next = next.saturating_add(settings.tick);
         while robot.clock().now() < next {
             if let Err(e) = robot.control_step() {
                 time.follow(robot.as_ref());
                 let o = end(Finish::Backend(e), ticks, tree);
-                tree.halt(robot);
-                return o;
+                return halt(tree, robot, on_tick, o);
             }
         }
         time.follow(robot.as_ref());
@@ -151,6 +226,47 @@ mod tests {
         assert_eq!(o.finish, Finish::StillRunning);
         assert_eq!(o.elapsed, Duration::from_millis(500));
         assert_eq!(o.ticks, 6);
+        assert_eq!(t.status(), bt_core::NodeStatus::Idle);
+    }
+
+    #[test]
+    fn on_tick_sees_every_tick_and_the_halt_and_a_stop_flag_ends_the_run() {
+        let mut t = tree(WAIT);
+        let (mut robot, _) = leg();
+        let mut seen = Vec::new();
+        let stop = AtomicBool::new(false);
+        let o = run_until(
+            &mut t,
+            &mut robot,
+            &Settings::default(),
+            &stop,
+            &mut |_, now| seen.push(now),
+        );
+        assert_eq!(o.finish, Finish::Done(Status::Success));
+        assert!(!o.interrupted);
+        assert_eq!(seen.len() as u64, o.ticks, "once per tick");
+        assert_eq!(seen.last(), Some(&Duration::from_secs(1)));
+
+        let mut t = tree(WAIT);
+        let (mut robot, _) = leg();
+        let mut calls = 0;
+        let o = run_until(
+            &mut t,
+            &mut robot,
+            &Settings::default(),
+            &stop,
+            &mut |_, now| {
+                calls += 1;
+                if now >= Duration::from_millis(300) {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            },
+        );
+        assert!(o.interrupted);
+        assert_eq!(o.finish, Finish::StillRunning);
+        assert_eq!(o.elapsed, Duration::from_millis(300));
+        assert_eq!(o.ticks, 31);
+        assert_eq!(calls, 32, "every tick, then the halt");
         assert_eq!(t.status(), bt_core::NodeStatus::Idle);
     }
 

@@ -6,12 +6,22 @@
 //! knows — the true force on the skin — and what the safety envelope did. Both are
 //! behind the box once it is built, so [`Watched`] records them itself, every control
 //! step, into a [`Telemetry`] that the runner reads through a shared handle.
+//!
+//! A run recording (`crate::record`) also wants to draw what only the simulator knows:
+//! the skin, the tape elements and their adhesion, the gauze, the old dressing's lifted
+//! end. Copying all that every step would slow every run, recorded or not, so the same
+//! handle carries a request: the recorder asks for a [`Truth`] at a given backend time,
+//! and [`Watched`] copies it at the first control step at or after that time.
 
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard, OnceLock};
 use std::time::Duration;
 
 use hal::safety::{Safe, SafetyConfig, SafetyEvent, SafetyEventKind};
-use hal::{Arm, ArmId, Camera, CameraId, Clock, ForceTorque, Hal, HalError, Hand, SurfaceScanner};
+use hal::{
+    Arm, ArmId, Camera, CameraId, Clock, ForceTorque, Hal, HalError, Hand, SurfaceScanner, Vec3,
+};
+use sim_hal::tape::ElementState;
 use sim_hal::{Anatomy, Scenario, Sim, SimError};
 
 pub use skills::Robot;
@@ -37,9 +47,129 @@ pub struct Telemetry {
     pub safety_fault: Option<String>,
 }
 
-/// A shared handle on a robot's [`Telemetry`]; clones share one record.
+/// The skin as the simulator knows it, for drawing: world frame, metres.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Skin {
+    /// Vertices.
+    pub vertices: Vec<Vec3>,
+    /// Triangles, as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+    /// The centre of the wound, on the skin.
+    pub wound: Vec3,
+}
+
+/// One strip of fresh tape: where its elements are and what each is doing.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TapeTruth {
+    /// Tape width, m.
+    pub width: f64,
+    /// Element centres, world frame.
+    pub positions: Vec<Vec3>,
+    /// Each element's state.
+    pub states: Vec<ElementState>,
+}
+
+/// The tape end a nail lifts (the old dressing's, or a roll's outer layer's).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EdgeTruth {
+    /// Half the tape's width, m.
+    pub half_width: f64,
+    /// Length of tape from the end, m.
+    pub length: f64,
+    /// Length lifted from the end, m.
+    pub lifted: f64,
+    /// Where a gauze lies under it, from and to (m from the end).
+    pub gauze: Option<(f64, f64)>,
+    /// Points of its centre line on the substrate, every [`EDGE_STEP`] from the end.
+    pub centre: Vec<Vec3>,
+}
+
+/// Spacing of [`EdgeTruth::centre`], m.
+pub const EDGE_STEP: f64 = 0.002;
+
+/// A gauze pad let go onto the skin.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GauzeTruth {
+    /// Side, m.
+    pub size: f64,
+    /// Its grid points, row by row (`None`: off the skin); empty while still held.
+    pub lying: Vec<Option<Vec3>>,
+}
+
+/// What only a simulator knows at one instant, copied out on request for recordings.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Truth {
+    /// Backend time of the copy.
+    pub time: Duration,
+    /// Copies made so far: a reader tells a fresh copy from one it has seen.
+    pub copies: u64,
+    /// True force of the skin on the fingertip, N, world frame.
+    pub skin_force: Vec3,
+    /// Largest true force on the skin now, N (tools, held tape, peel front).
+    pub peak_skin_force: f64,
+    /// Tension of the held flap of the dressing, N.
+    pub peel_tension: f64,
+    /// The peel front's pull on the skin along its normal, N.
+    pub peel_skin_load: f64,
+    /// Peel angle, rad, while the flap pulls.
+    pub peel_angle: Option<f64>,
+    /// Lifted length of the tape end a nail lifts, m.
+    pub lifted: Option<f64>,
+    /// Tape off the roll, m (a roll only).
+    pub unwound: Option<f64>,
+    /// Tension of the tape coming off the roll, N.
+    pub unwind_tension: f64,
+    /// Whether the hand's pinch holds the dressing's flap.
+    pub flap_held: bool,
+    /// Whether the gripper holds tape.
+    pub gripper_holds_tape: bool,
+    /// Backend time of the last copy of the scene below (tapes, gauze, edge).
+    pub scene_time: Duration,
+    /// Scene copies made so far.
+    pub scene_copies: u64,
+    /// The strips of fresh tape, oldest first.
+    pub tapes: Vec<TapeTruth>,
+    /// The gauze pad, if the scenario has one.
+    pub gauze: Option<GauzeTruth>,
+    /// The tape end a nail lifts, if any.
+    pub edge: Option<EdgeTruth>,
+}
+
+/// No copy requested.
+const NEVER: u64 = u64::MAX;
+
+/// What a [`TelemetryHandle`] shares with its robot.
+#[derive(Debug)]
+struct Shared {
+    record: Mutex<Telemetry>,
+    truth: Mutex<Truth>,
+    skin: OnceLock<Skin>,
+    /// Backend time (ns) at or after which the next [`Truth`] is copied.
+    truth_due: AtomicU64,
+    /// Backend time (ns) at or after which the next copy includes the scene.
+    scene_due: AtomicU64,
+}
+
+impl Default for Shared {
+    fn default() -> Self {
+        Shared {
+            record: Mutex::default(),
+            truth: Mutex::default(),
+            skin: OnceLock::new(),
+            truth_due: AtomicU64::new(NEVER),
+            scene_due: AtomicU64::new(NEVER),
+        }
+    }
+}
+
+/// A shared handle on a robot's [`Telemetry`] (and, for recordings, its [`Truth`]);
+/// clones share one record.
 #[derive(Clone, Debug, Default)]
-pub struct TelemetryHandle(Arc<Mutex<Telemetry>>);
+pub struct TelemetryHandle(Arc<Shared>);
+
+fn nanos(t: Duration) -> u64 {
+    u64::try_from(t.as_nanos()).unwrap_or(NEVER)
+}
 
 impl TelemetryHandle {
     /// A copy of the record so far.
@@ -47,24 +177,111 @@ impl TelemetryHandle {
         self.lock().clone()
     }
 
+    /// The safety events from the `from`-th on (cheaper than a snapshot when polled).
+    pub fn safety_events_since(&self, from: usize) -> Vec<SafetyEvent> {
+        let t = self.lock();
+        t.safety_events
+            .get(from.min(t.safety_events.len())..)
+            .map(<[SafetyEvent]>::to_vec)
+            .unwrap_or_default()
+    }
+
+    /// The skin, when the backend knows it (the simulator does).
+    pub fn skin(&self) -> Option<&Skin> {
+        self.0.skin.get()
+    }
+
+    /// Ask for a [`Truth`] copied at the first control step at or after backend time `at`,
+    /// and for one with the scene (tapes, gauze, edge) at the first at or after `scene_at`.
+    /// Each request is served once; a new one replaces the last.
+    pub fn request_truth(&self, at: Duration, scene_at: Duration) {
+        self.0.truth_due.store(nanos(at), Ordering::Relaxed);
+        self.0.scene_due.store(nanos(scene_at), Ordering::Relaxed);
+    }
+
+    /// Read the latest [`Truth`] copy (all defaults when the backend knows none).
+    pub fn with_truth<R>(&self, f: impl FnOnce(&Truth) -> R) -> R {
+        f(&self.0.truth.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+
     fn lock(&self) -> MutexGuard<'_, Telemetry> {
         // Only this module writes, and never panics while holding the lock; should a
         // poisoned lock still appear, the record it guards is as good as before.
-        self.0.lock().unwrap_or_else(|e| e.into_inner())
+        self.0.record.lock().unwrap_or_else(|e| e.into_inner())
     }
 }
 
-/// A backend the runner can watch: any HAL, and the true skin force if it knows it.
+/// A backend the runner can watch: any HAL, and the truth of its world if it knows it.
 pub trait Backend: Hal + 'static {
     /// The true force on the skin now, N, when the backend knows it.
     fn true_skin_force(&self) -> Option<f64> {
         None
+    }
+    /// The true skin, when the backend knows it (asked once, when the robot is built).
+    fn skin(&self) -> Option<Skin> {
+        None
+    }
+    /// Copy what the backend knows of its world into `truth` (the scene too when `scene`),
+    /// reusing its buffers; `false` when it knows nothing beyond its sensors.
+    fn truth(&self, _truth: &mut Truth, _scene: bool) -> bool {
+        false
     }
 }
 
 impl Backend for Sim {
     fn true_skin_force(&self) -> Option<f64> {
         Some(self.peak_skin_force())
+    }
+
+    fn skin(&self) -> Option<Skin> {
+        let a = self.anatomy();
+        Some(Skin {
+            vertices: a.mesh.vertices(),
+            triangles: a.mesh.triangles().to_vec(),
+            wound: a.wound,
+        })
+    }
+
+    fn truth(&self, t: &mut Truth, scene: bool) -> bool {
+        t.skin_force = self.skin_force();
+        t.peak_skin_force = self.peak_skin_force();
+        t.peel_tension = self.peel_tension();
+        t.peel_skin_load = self.peel_skin_load();
+        t.peel_angle = self.peel_angle();
+        t.lifted = self.lifted_length();
+        t.unwound = self.unwound_length();
+        t.unwind_tension = self.unwind_tension();
+        t.flap_held = self.flap_held();
+        t.gripper_holds_tape = self.gripper_holds_tape();
+        if !scene {
+            return true;
+        }
+        let tapes = self.tapes();
+        t.tapes.resize_with(tapes.len(), TapeTruth::default);
+        for (out, tape) in t.tapes.iter_mut().zip(tapes) {
+            out.width = tape.material().width;
+            out.positions.clear();
+            out.positions.extend_from_slice(tape.positions());
+            out.states.clear();
+            out.states.extend_from_slice(tape.states());
+        }
+        t.gauze = self.gauze().map(|g| GauzeTruth {
+            size: g.size(),
+            lying: g.lying().to_vec(),
+        });
+        t.edge = self.tape_edge().map(|e| {
+            let steps = (e.length() / EDGE_STEP).ceil().max(1.0) as usize;
+            EdgeTruth {
+                half_width: e.half_width(),
+                length: e.length(),
+                lifted: e.lifted(),
+                gauze: e.gauze(),
+                centre: (0..=steps)
+                    .map(|i| e.point_at((i as f64 * EDGE_STEP).min(e.length()), 0.0))
+                    .collect(),
+            }
+        });
+        true
     }
 }
 
@@ -108,12 +325,18 @@ impl SimRobot {
 impl<H: Backend> Watched<H> {
     /// `inner` behind the envelope set by `config`.
     pub fn wrap(inner: H, config: SafetyConfig) -> Self {
+        let telemetry = TelemetryHandle::default();
+        if let Some(skin) = inner.skin() {
+            let _ = telemetry.0.skin.set(skin);
+        }
         let mut robot = Watched {
             safe: Safe::new(inner, config),
-            telemetry: TelemetryHandle::default(),
+            telemetry,
             seen_events: 0,
         };
         robot.record();
+        // The state at the start, so that a recorder made before the first step has it.
+        robot.copy_truth(true);
         robot
     }
 
@@ -153,6 +376,39 @@ impl<H: Backend> Watched<H> {
         self.seen_events = events.len();
         t.safety_fault = self.safe.safety_fault();
     }
+
+    /// Copy the truth if a recorder asked for it by now: one atomic load per step otherwise.
+    fn watch_truth(&self) {
+        let shared = &self.telemetry.0;
+        let now = nanos(self.safe.clock().now());
+        let scene = now >= shared.scene_due.load(Ordering::Relaxed);
+        if now < shared.truth_due.load(Ordering::Relaxed) && !scene {
+            return;
+        }
+        self.copy_truth(scene);
+        shared.truth_due.store(NEVER, Ordering::Relaxed);
+        if scene {
+            shared.scene_due.store(NEVER, Ordering::Relaxed);
+        }
+    }
+
+    fn copy_truth(&self, scene: bool) {
+        let now = self.safe.clock().now();
+        let mut t = self
+            .telemetry
+            .0
+            .truth
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        if self.safe.inner().truth(&mut t, scene) {
+            t.time = now;
+            t.copies += 1;
+            if scene {
+                t.scene_time = now;
+                t.scene_copies += 1;
+            }
+        }
+    }
 }
 
 impl<H: Backend> Hal for Watched<H> {
@@ -190,6 +446,7 @@ impl<H: Backend> Hal for Watched<H> {
         let stepped = self.safe.control_step();
         self.telemetry.lock().steps += 1;
         self.record();
+        self.watch_truth();
         stepped
     }
     fn set_force_limit(&mut self, newtons: f64) -> Result<f64, HalError> {
@@ -254,5 +511,37 @@ mod tests {
             "force limit set to 130.0 N"
         );
         assert_eq!(t.safety_fault, None);
+    }
+
+    #[test]
+    fn the_truth_is_copied_when_asked_for_and_not_otherwise() {
+        let robot = SimRobot::new(Scenario::new(Site::LowerLeg, 0)).expect("the leg builds");
+        let telemetry = robot.telemetry();
+        let skin = telemetry.skin().expect("the simulator knows its skin");
+        assert!(skin.triangles.len() > 1000);
+        assert!(skin.vertices.len() > 500);
+        let at_start = telemetry.with_truth(|t| (t.copies, t.scene_copies, t.time));
+        assert_eq!(at_start, (1, 1, Duration::ZERO), "one copy when built");
+        let mut robot = robot.into_robot();
+        let ms = Duration::from_millis;
+        let step = |robot: &mut Robot, n| {
+            for _ in 0..n {
+                robot.control_step().expect("a step");
+            }
+        };
+        step(&mut robot, 3);
+        assert_eq!(telemetry.with_truth(|t| t.copies), 1, "none asked for");
+        telemetry.request_truth(ms(5), ms(8));
+        step(&mut robot, 10);
+        let t = telemetry.with_truth(Truth::clone);
+        assert_eq!(
+            (t.copies, t.time),
+            (3, ms(8)),
+            "at 5 ms, then 8 ms with the scene"
+        );
+        assert_eq!((t.scene_copies, t.scene_time), (2, ms(8)));
+        assert!(t.tapes.is_empty(), "no fresh tape in this scenario");
+        assert!(t.edge.is_none() && t.gauze.is_none());
+        assert_eq!(t.skin_force, Vec3::zeros());
     }
 }

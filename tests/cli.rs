@@ -236,7 +236,8 @@ fn graph_of_another_tree_and_of_a_bad_file() {
 fn simulated_seconds(out: &str) -> f64 {
     out.lines()
         .find_map(|l| l.strip_prefix("simulated time: "))
-        .and_then(|t| t.trim_end_matches('s').parse().ok())
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
         .unwrap_or_else(|| panic!("no simulated time in:\n{out}"))
 }
 
@@ -261,7 +262,7 @@ fn run_quiet_prints_only_the_summary() {
     let o = redress(&["run", s(&p), "--quiet", "--tick", "250ms"]);
     assert_eq!(code(&o), 0, "{}", all(&o));
     assert!(stderr(&o).is_empty(), "{}", all(&o));
-    assert!(stdout(&o).contains("ticks: 5"), "{}", all(&o));
+    assert!(stdout(&o).contains("(5 ticks)"), "{}", all(&o));
 }
 
 #[test]
@@ -315,8 +316,9 @@ fn run_in_real_time_paces_the_simulation_by_the_wall_clock() {
 /// The number after `wall time:` in a run summary, in seconds.
 fn wall_seconds(out: &str) -> f64 {
     out.lines()
-        .find_map(|l| l.strip_prefix("wall time: "))
-        .and_then(|t| t.trim_end_matches('s').parse().ok())
+        .find_map(|l| l.split_once("wall time ").map(|(_, t)| t))
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
         .unwrap_or_else(|| panic!("no wall time in:\n{out}"))
 }
 

@@ -4,7 +4,7 @@ use std::io::Write;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use crate::status::NodeStatus;
+use crate::status::{Failure, NodeStatus};
 use crate::tree::NodeId;
 
 /// One node changing state.
@@ -30,6 +30,9 @@ pub trait Observer: Send {
     fn on_transition(&mut self, t: &Transition<'_>);
     /// A node logged a message.
     fn on_log(&mut self, _time: Duration, _node: NodeId, _path: &str, _message: &str) {}
+    /// A failure started at a node (a leaf that failed, or a decorator that gave up): its
+    /// reason, which the tree keeps only for the last failure.
+    fn on_failure(&mut self, _time: Duration, _node: NodeId, _path: &str, _reason: &Failure) {}
 }
 
 /// Prints transitions and log lines, one per line, to a writer (stderr by default).

@@ -101,7 +101,17 @@ pub fn sphere_contact(
     radius: f64,
     velocity: Vec3,
 ) -> Option<Contact> {
-    let q = skin.closest(&center);
+    sphere_contact_at(&skin.closest(&center), tissue, center, radius, velocity)
+}
+
+/// [`sphere_contact`] with the skin's closest point to `center` already found.
+pub fn sphere_contact_at(
+    q: &hal::types::SurfacePoint,
+    tissue: &Tissue,
+    center: Vec3,
+    radius: f64,
+    velocity: Vec3,
+) -> Option<Contact> {
     let signed = (center - q.point).dot(&q.normal);
     if radius - signed <= 0.0 {
         return None;

@@ -17,5 +17,5 @@ pub mod tape;
 
 pub use anatomy::{Anatomy, Resolution, Site, TapeRoll};
 pub use error::SimError;
-pub use scenario::{Fault, Gauze, GauzePad, Noise, Scenario, TapeStrip};
+pub use scenario::{Dispenser, Fault, Gauze, GauzePad, Noise, Scenario, TapeStrip};
 pub use sim::{FINGERTIP_RADIUS, PERIOD, Sim, ready_pose};

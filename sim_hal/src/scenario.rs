@@ -14,6 +14,7 @@
 //!     held_gauze: None,        // Some((size_mm: 50.0)): a gauze pad in the gripper
 //!     substrate: Skin,         // Skin | Phantom | Roll: what `tapes` stick to
 //!     roll: None,              // Some((radius_mm: 20.0)): a tape roll instead of the skin
+//!     dispenser: None,         // Some((roll: (radius_mm: 20.0), at_mm: (0.0, -200.0))): a roll beside it
 //!     faults: [FtDropout(from_s: 1.0, until_s: 1.5)],
 //! )
 //! ```
@@ -29,6 +30,16 @@
 //! an error), and `substrate: Roll` needs a roll. The roll's outer layer is the only
 //! strip: `tapes` and `mesh` cannot be combined with a roll (a located error). The site
 //! still sets the reference position and the body region's force limits.
+//!
+//! With `dispenser: Some((roll: (radius_mm: 20.0), at_mm: (0.0, -200.0)))` the skin stays
+//! and a tape dispenser stands on the table beside the patient: the same roll and blade
+//! as `roll` (its fields and defaults), standing on its rim at `at_mm` from the wound
+//! along x and y (default (0, −200): on the hand arm's side, clear of every site's skin,
+//! which lies within 120 mm of the wound across the table). Contacts, cameras and the
+//! nail see both the skin (with its `tapes`, a dressing, its tissue) and the roll (rigid,
+//! its `Roll` substrate), each with its own mechanics; the scanner sees only the patient.
+//! This is the whole-procedure world: an old dressing to peel, a pad to place and tape to
+//! take from the roll, cut and place. A dispenser and `roll` cannot be combined.
 //!
 //! With `gauze: Some((length_mm: 50.0, centre_mm: Some(60.0)))` the first strip of `tapes`
 //! is a dressing: a gauze `length_mm` long (default 50 mm) lies under it across its width,
@@ -223,6 +234,36 @@ pub struct Scenario {
     /// layer is the tape to lift (see the module doc).
     #[serde(default)]
     pub roll: Option<TapeRoll>,
+    /// A tape dispenser on the table beside the patient (see the module doc).
+    #[serde(default)]
+    pub dispenser: Option<Dispenser>,
+}
+
+/// A tape dispenser beside the patient: a roll on its spindle, with a blade.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dispenser {
+    /// The roll and blade.
+    #[serde(default)]
+    pub roll: TapeRoll,
+    /// Where the roll stands on the table from the wound, along x and y, mm.
+    #[serde(default = "beside")]
+    pub at_mm: (f64, f64),
+}
+
+impl Default for Dispenser {
+    fn default() -> Self {
+        Dispenser {
+            roll: TapeRoll::default(),
+            at_mm: beside(),
+        }
+    }
+}
+
+/// On the hand arm's side, 200 mm from the wound across the table: every site's skin
+/// lies within 120 mm of its wound across it (`anatomy/`), so the roll stands clear.
+fn beside() -> (f64, f64) {
+    (0.0, -200.0)
 }
 
 fn skin() -> SubstrateKind {
@@ -250,6 +291,7 @@ impl Scenario {
             held_gauze: None,
             substrate: SubstrateKind::Skin,
             roll: None,
+            dispenser: None,
         }
     }
 
@@ -468,6 +510,24 @@ impl Scenario {
 
     /// The roll's sizes and what cannot go with a roll.
     pub(crate) fn check_roll(&self) -> Result<(), (&'static str, String)> {
+        if let Some(d) = &self.dispenser {
+            check_roll_sizes(&d.roll, RollFields::DISPENSER)?;
+            let (x, y) = d.at_mm;
+            if !(x.is_finite() && y.is_finite() && x.hypot(y) <= 1000.0) {
+                return Err((
+                    "dispenser.at_mm",
+                    format!(
+                        "dispenser.at_mm must be within 1000 mm of the wound, found ({x}, {y})"
+                    ),
+                ));
+            }
+            if self.roll.is_some() {
+                return Err((
+                    "dispenser",
+                    "a dispenser stands beside the skin, a roll replaces it: leave out `roll` or `dispenser`".into(),
+                ));
+            }
+        }
         let Some(roll) = &self.roll else {
             if self.substrate == SubstrateKind::Roll {
                 return Err((
@@ -479,30 +539,7 @@ impl Scenario {
             }
             return Ok(());
         };
-        let sizes = [
-            ("roll.radius_mm", roll.radius_mm, 5.0, 100.0),
-            ("roll.width_mm", roll.width_mm, 5.0, 100.0),
-        ];
-        for (name, v, lo, hi) in sizes {
-            if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err((name, format!("{name} must be {lo}–{hi} mm, found {v}")));
-            }
-        }
-        if !(roll.blade_mm.is_finite() && (5.0..=200.0).contains(&roll.blade_mm)) {
-            return Err((
-                "roll.blade_mm",
-                format!("roll.blade_mm must be 5–200 mm, found {}", roll.blade_mm),
-            ));
-        }
-        if !(roll.free_arc_mm.is_finite() && roll.free_arc_mm > 0.0) {
-            return Err((
-                "roll.free_arc_mm",
-                format!(
-                    "roll.free_arc_mm must be a positive length, found {}",
-                    roll.free_arc_mm
-                ),
-            ));
-        }
+        check_roll_sizes(roll, RollFields::ROLL)?;
         if self.substrate == SubstrateKind::Phantom {
             return Err((
                 "substrate",
@@ -523,6 +560,53 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The field names a roll's sizes are reported under, in `roll` or in `dispenser.roll`.
+struct RollFields {
+    radius: &'static str,
+    width: &'static str,
+    blade: &'static str,
+    free_arc: &'static str,
+}
+
+impl RollFields {
+    const ROLL: RollFields = RollFields {
+        radius: "roll.radius_mm",
+        width: "roll.width_mm",
+        blade: "roll.blade_mm",
+        free_arc: "roll.free_arc_mm",
+    };
+    const DISPENSER: RollFields = RollFields {
+        radius: "dispenser.radius_mm",
+        width: "dispenser.width_mm",
+        blade: "dispenser.blade_mm",
+        free_arc: "dispenser.free_arc_mm",
+    };
+}
+
+/// A roll's sizes: radius and width 5–100 mm, blade 5–200 mm, a positive labelled arc.
+fn check_roll_sizes(roll: &TapeRoll, f: RollFields) -> Result<(), (&'static str, String)> {
+    let sizes = [
+        (f.radius, roll.radius_mm, 5.0, 100.0),
+        (f.width, roll.width_mm, 5.0, 100.0),
+        (f.blade, roll.blade_mm, 5.0, 200.0),
+    ];
+    for (name, v, lo, hi) in sizes {
+        if !(v.is_finite() && (lo..=hi).contains(&v)) {
+            return Err((name, format!("{name} must be {lo}–{hi} mm, found {v}")));
+        }
+    }
+    if !(roll.free_arc_mm.is_finite() && roll.free_arc_mm > 0.0) {
+        return Err((
+            f.free_arc,
+            format!(
+                "{} must be a positive length, found {}",
+                f.free_arc, roll.free_arc_mm
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

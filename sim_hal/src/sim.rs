@@ -17,7 +17,7 @@ use rand_distr::{Distribution, Normal};
 
 use crate::anatomy::{Anatomy, load_mesh};
 use crate::clock::SimClock;
-use crate::contact::{Tissue, sphere_contact};
+use crate::contact::{Tissue, sphere_contact_at};
 use crate::devices::arm::SimArm;
 use crate::devices::camera::{SimCamera, TapeRegion};
 use crate::devices::cutter::SimCutter;
@@ -81,6 +81,16 @@ pub struct Sim {
     cutter: Option<SimCutter>,
     /// Whether the gripper was closed at the last step.
     gripper_was_closed: bool,
+    /// The dispenser's roll beside the skin (`Scenario::dispenser`): its surface and the
+    /// mechanics of contacts with it.
+    roll_surface: Option<(Arc<SurfaceMesh>, Tissue)>,
+    /// Whether the fingertip's contact at the last step was with the dispenser's roll.
+    hand_on_roll: bool,
+    /// Whether the gripper's contact at the last step was with the dispenser's roll.
+    gripper_on_roll: bool,
+    /// Per tool (fingertip, gripper) and surface (skin, roll): where the tool was at its
+    /// last closest-point query and its signed distance then (see [`Sim::touch`]).
+    clearance: [[Option<(Vec3, f64)>; 2]; 2],
 }
 
 impl Sim {
@@ -116,6 +126,16 @@ impl Sim {
             None => None,
         };
         let skin = Arc::new(anatomy.mesh.clone());
+        // A dispenser beside the patient: its roll is a second surface, which the cameras
+        // see with the skin (the scanner sees the patient alone).
+        let dispenser = match scenario.dispenser {
+            Some(d) => Some(dispenser_roll(&d, &anatomy, scenario.resolution)?),
+            None => None,
+        };
+        let view = match &dispenser {
+            Some((_, _, mesh)) => Arc::new(merge(&skin, mesh)?),
+            None => skin.clone(),
+        };
         let kind = scenario.substrate_kind();
         let substrate = Substrate::of(kind);
         let mut tissue = scenario.tissue;
@@ -165,12 +185,12 @@ impl Sim {
         let mut gripper_arm = SimArm::new(gripper_chain, gripper_base, qg);
         hand_arm.pad = FINGERTIP_RADIUS;
         gripper_arm.pad = GRIPPER_RADIUS;
-        let wrist = SimCamera::new(skin.clone(), wrist_camera(&hand_arm.tool()));
+        let wrist = SimCamera::new(view.clone(), wrist_camera(&hand_arm.tool()));
         // Scene camera 0.8 m above the wound, looking straight down (optical z = world −z).
         let down = UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0);
         let scene_pose = Pose::from_parts((anatomy.wound + Vec3::new(0.0, 0.0, 0.8)).into(), down);
-        let mut scene = SimCamera::new(skin.clone(), scene_pose);
-        let strips: Vec<TapeRegion> = match roll {
+        let mut scene = SimCamera::new(view, scene_pose);
+        let mut strips: Vec<TapeRegion> = match roll {
             Some((roll, arc)) => vec![TapeRegion::Arc {
                 arc,
                 length: roll.free_arc_mm * 1e-3,
@@ -190,6 +210,13 @@ impl Sim {
                 })
                 .collect(),
         };
+        if let Some((d, arc, _)) = &dispenser {
+            strips.push(TapeRegion::Arc {
+                arc: *arc,
+                length: d.roll.free_arc_mm * 1e-3,
+                half_width: 0.5 * d.roll.width(),
+            });
+        }
         scene.tapes = strips.clone();
         let mut wrist = wrist;
         wrist.tapes = strips;
@@ -223,6 +250,10 @@ impl Sim {
             tape_load: 0.0,
             cutter: None,
             gripper_was_closed: false,
+            roll_surface: None,
+            hand_on_roll: false,
+            gripper_on_roll: false,
+            clearance: [[None; 2]; 2],
             anatomy,
             scenario,
         };
@@ -288,6 +319,37 @@ impl Sim {
             let feed = RollFeed::new(arc, roll.width(), eh, substrate.adhesion_energy);
             sim.cutter = Some(SimCutter::new(roll.blade(arc.axis_point), feed, material));
         }
+        // The dispenser's roll: its own end to lift (its adhesion from a stream of its own),
+        // its tape to unwind and its blade, like a roll scenario's.
+        if let Some((d, arc, mesh)) = dispenser {
+            let roll_substrate = Substrate::of(SubstrateKind::Roll);
+            let geometry = EdgeGeometry::Arc(arc);
+            let length = geometry.reach();
+            let adhesion = AdhesionField::seeded(
+                roll_substrate.adhesion_energy,
+                length,
+                seed ^ DISPENSER_STREAM,
+            );
+            sim.inspector.roll_edge = Some(TapeEdge::new(
+                geometry,
+                0.5 * d.roll.width(),
+                length,
+                roll_substrate,
+                adhesion,
+            ));
+            let eh = TapeMaterial::default().membrane_stiffness();
+            let material = TapeMaterial {
+                width: d.roll.width(),
+                axial_stiffness: eh * d.roll.width(),
+                ..TapeMaterial::default()
+            };
+            let feed = RollFeed::new(arc, d.roll.width(), eh, roll_substrate.adhesion_energy);
+            sim.cutter = Some(SimCutter::new(d.roll.blade(arc.axis_point), feed, material));
+            let mut roll_tissue = sim.scenario.tissue;
+            roll_tissue.youngs_modulus_kpa = roll_substrate.youngs_modulus_kpa;
+            roll_tissue.friction = roll_substrate.friction;
+            sim.roll_surface = Some((Arc::new(mesh), roll_tissue));
+        }
         // A gauze pad in the closed gripper, to let go onto the wound (`tape/gauze.rs`).
         if let Some(g) = sim.scenario.held_gauze {
             sim.gripper.closed = true;
@@ -322,8 +384,18 @@ impl Sim {
         &self.scenario
     }
 
-    /// True force of the skin on the fingertip, N (world frame): what the skin feels.
+    /// True force of the skin on the fingertip, N (world frame): what the skin feels (zero
+    /// while the fingertip presses the dispenser's roll instead).
     pub fn skin_force(&self) -> Vec3 {
+        if self.hand_on_roll {
+            return Vec3::zeros();
+        }
+        self.tip_contact_force()
+    }
+
+    /// Force of whatever the fingertip touches on it, N (world frame): the skin's, or the
+    /// dispenser roll's.
+    fn tip_contact_force(&self) -> Vec3 {
         let v = self.hand_arm.state().tool_velocity;
         self.hand_contact
             .map(|c| c.force(&v))
@@ -334,9 +406,14 @@ impl Sim {
     /// tension pulling it onto the skin, or of a peeled dressing's front pulling it out,
     /// whichever is largest.
     pub fn peak_skin_force(&self) -> f64 {
+        let gripper = if self.gripper_on_roll {
+            0.0
+        } else {
+            self.gripper_arm.contact_force.norm()
+        };
         self.skin_force()
             .norm()
-            .max(self.gripper_arm.contact_force.norm())
+            .max(gripper)
             .max(self.tape_load)
             .max(self.peel_skin_load())
     }
@@ -385,6 +462,12 @@ impl Sim {
         self.inspector.edge.as_ref()
     }
 
+    /// The dispenser roll's end (`Scenario::dispenser`), with its true geometry; `None`
+    /// without a dispenser. For evaluations.
+    pub fn dispenser_edge(&self) -> Option<&TapeEdge> {
+        self.inspector.roll_edge.as_ref()
+    }
+
     /// The roll's tape coming off it (unwinding, holders, cuts); `None` without a roll.
     /// For evaluations: skills see only the arms' forces and the F/T sensor.
     pub fn roll_feed(&self) -> Option<&RollFeed> {
@@ -429,6 +512,12 @@ impl Sim {
         self.inspector.gauze.as_ref()
     }
 
+    /// The strips of fresh tape in the world, oldest first (placed, or still held): each
+    /// element's position and adhesion state. For recordings and evaluations.
+    pub fn tapes(&self) -> &[SimTape] {
+        &self.inspector.tapes
+    }
+
     /// Every number that describes the world's state, for determinism checks.
     pub fn snapshot(&self) -> Vec<f64> {
         let mut out = Vec::new();
@@ -443,6 +532,7 @@ impl Sim {
             out.extend(tape.positions().iter().flat_map(|p| p.iter().copied()));
         }
         out.extend(self.lifted_length());
+        out.extend(self.dispenser_edge().map(|e| e.lifted()));
         out.push(self.peel_tension());
         out.extend(self.unwound_length());
         out.push(self.unwind_tension());
@@ -516,14 +606,24 @@ impl Sim {
                 normal_force: c.spring.norm(),
                 velocity: self.hand_arm.state().tool_velocity,
             });
-        // Its resistance goes to the arm as damping, integrated implicitly.
-        self.hand_arm.peel_damping = match self.inspector.edge.as_mut() {
-            Some(e) => {
-                e.step(nail);
-                e.damping()
+        // The nail works on the end of the surface it touches: the dispenser's roll, or
+        // the skin (which is the roll itself in a roll scenario).
+        if nail.is_some() {
+            self.inspector.nail_on_roll = self.hand_on_roll;
+        }
+        let on_roll = self.hand_on_roll;
+        let mut damping = nalgebra::Matrix3::zeros();
+        for (edge, touched) in [
+            (self.inspector.edge.as_mut(), !on_roll),
+            (self.inspector.roll_edge.as_mut(), on_roll),
+        ] {
+            if let Some(e) = edge {
+                e.step(nail.filter(|_| touched));
+                damping += e.damping();
             }
-            None => nalgebra::Matrix3::zeros(),
-        };
+        }
+        // Its resistance goes to the arm as damping, integrated implicitly.
+        self.hand_arm.peel_damping = damping;
         // The held flap pulls the hand like a held strip's span: force and stiffness.
         let (flap, flap_stiffness) = self.peel_dressing();
         // The roll's tape pulls whichever of the hand and the gripper hold it.
@@ -570,7 +670,13 @@ impl Sim {
         let gripper_closed = self.gripper.closed;
         let gripper_just_closed = gripper_closed && !self.gripper_was_closed;
         self.gripper_was_closed = gripper_closed;
-        let (Some(cutter), Some(edge)) = (&mut self.cutter, &self.inspector.edge) else {
+        // The dispenser's roll end, or in a roll scenario the one end there is.
+        let edge = self
+            .inspector
+            .roll_edge
+            .as_ref()
+            .or(self.inspector.edge.as_ref());
+        let (Some(cutter), Some(edge)) = (&mut self.cutter, edge) else {
             return zero;
         };
         let feed = &mut cutter.feed;
@@ -586,13 +692,15 @@ impl Sim {
         if gripper_just_closed && !self.gripper.holds_strip {
             feed.grasp(GRIPPER, edge, &pads);
         }
+        // A flap in the pinch may be the old dressing's, not the roll's tape.
+        let hand_on_tape = self.hand.holds_flap() && feed.held_at(HAND).is_some();
         let points = [
-            self.hand.holds_flap().then_some(pinch),
+            hand_on_tape.then_some(pinch),
             gripper_closed.then_some(pads),
         ];
         let capacity = [self.hand.hold_capacity(), self.gripper.hold_capacity()];
         let holding = feed.step(points, capacity, PERIOD.as_secs_f64());
-        if self.hand.grip == Grip::Flap && !holding[HAND] {
+        if hand_on_tape && !holding[HAND] {
             // Slipped out: the fingers close on nothing.
             self.hand.grip = Grip::Empty;
         }
@@ -656,6 +764,46 @@ impl Sim {
         (dropout, spike)
     }
 
+    /// A tool sphere's contact with the skin or the dispenser's roll, whichever it presses
+    /// deeper, and whether that is the roll (`tool`: 0 the fingertip, 1 the gripper).
+    ///
+    /// The closest-point query is most of a step's cost, so a tool known to be far from a
+    /// surface skips it: the signed distance to a closed surface changes no faster than
+    /// the point moves, so a tool that was `d` away and has moved `m` is still at least
+    /// `d − m` away. It is skipped only while that bound exceeds twice the sphere's radius:
+    /// the contact test uses the smooth (vertex-interpolated) normal, which could report a
+    /// contact a little beyond the radius only where it tilts more than 60° from the
+    /// direction to the surface (no mesh of ours comes near that).
+    fn touch(
+        &mut self,
+        tool: usize,
+        center: Vec3,
+        radius: f64,
+        v: Vec3,
+    ) -> (Option<crate::contact::Contact>, bool) {
+        let near = |mesh: &SurfaceMesh, tissue: &Tissue, seen: &mut Option<(Vec3, f64)>| {
+            if let Some((at, d)) = *seen
+                && d - (center - at).norm() > 2.0 * radius
+            {
+                return None;
+            }
+            let q = mesh.closest(&center);
+            *seen = Some((center, q.distance));
+            sphere_contact_at(&q, tissue, center, radius, v)
+        };
+        let [skin_seen, roll_seen] = &mut self.clearance[tool];
+        let skin = near(&self.skin, &self.tissue, skin_seen);
+        let roll = self
+            .roll_surface
+            .as_ref()
+            .and_then(|(mesh, tissue)| near(mesh, tissue, roll_seen));
+        match (skin, roll) {
+            (Some(s), Some(r)) if r.depth > s.depth => (Some(r), true),
+            (None, Some(r)) => (Some(r), true),
+            (s, _) => (s, false),
+        }
+    }
+
     /// Contacts, sensors and cameras from the arms' current state.
     fn sense(&mut self) {
         let now = self.clock.now();
@@ -663,12 +811,15 @@ impl Sim {
         let hand_tool = self.hand_arm.tool();
         let tip = hand_tool.translation.vector;
         let v = self.hand_arm.state().tool_velocity;
-        self.hand_contact = sphere_contact(&self.skin, &self.tissue, tip, FINGERTIP_RADIUS, v);
+        let (hand_contact, on_roll) = self.touch(0, tip, FINGERTIP_RADIUS, v);
+        self.hand_contact = hand_contact;
+        self.hand_on_roll = on_roll;
         self.hand_arm.contact = self.hand_contact;
-        self.hand_arm.contact_force = self.skin_force();
+        self.hand_arm.contact_force = self.tip_contact_force();
         let g = self.gripper_arm.tool().translation.vector;
         let gv = self.gripper_arm.state().tool_velocity;
-        let gc = sphere_contact(&self.skin, &self.tissue, g, GRIPPER_RADIUS, gv);
+        let (gc, gripper_on_roll) = self.touch(1, g, GRIPPER_RADIUS, gv);
+        self.gripper_on_roll = gripper_on_roll;
         self.gripper_arm.contact = gc;
         self.gripper_arm.contact_force = gc.map(|c| c.force(&gv)).unwrap_or_else(Vec3::zeros);
         // Noise is drawn every step whatever happens, so faults do not shift the stream.
@@ -682,7 +833,7 @@ impl Sim {
             let point = self.hand_contact.map(|c| c.point).unwrap_or(tip);
             // The sensor sits between arm and hand: it feels the skin on the fingertip and
             // the pull of a tape the hand holds.
-            let force = self.skin_force()
+            let force = self.tip_contact_force()
                 + self.hand_arm.tape_force
                 + self.hand_arm.peel_force()
                 + Vec3::new(0.0, 0.0, -spike);
@@ -696,6 +847,71 @@ impl Sim {
         self.scene.fingertip = Some((tip, FINGERTIP_RADIUS));
         self.scene.now = now;
     }
+}
+
+/// Stream tag of the dispenser roll's adhesion field, apart from the skin strip's.
+const DISPENSER_STREAM: u64 = 0xD15E;
+
+/// Shortest gap between a dispenser's roll and the skin, m: a roll touching the patient
+/// would be a tray put in the wrong place, and contacts could not tell the two apart.
+const DISPENSER_CLEARANCE: f64 = 0.01;
+
+/// The dispenser's roll for a patient: the roll, its outer layer and its surface, standing
+/// on the table at `at_mm` from the wound; an error when it would touch the skin.
+fn dispenser_roll(
+    d: &crate::scenario::Dispenser,
+    anatomy: &Anatomy,
+    res: crate::anatomy::Resolution,
+) -> Result<
+    (
+        crate::scenario::Dispenser,
+        crate::tape::RollArc,
+        SurfaceMesh,
+    ),
+    SimError,
+> {
+    let at = anatomy.wound + Vec3::new(d.at_mm.0, d.at_mm.1, 0.0) * 1e-3;
+    let arc = d.roll.arc(at);
+    let mesh = d.roll.mesh(at, res).map_err(|e| SimError::Mesh {
+        path: format!("dispenser roll {:?}", d.roll),
+        message: e.to_string(),
+    })?;
+    let gap = mesh
+        .vertices()
+        .iter()
+        .map(|v| (v - anatomy.mesh.closest(v).point).norm())
+        .fold(f64::INFINITY, f64::min);
+    if gap < DISPENSER_CLEARANCE {
+        return Err(SimError::Scenario {
+            path: "scenario".into(),
+            line: 1,
+            column: 1,
+            message: format!(
+                "dispenser.at_mm {:?}: the roll would stand {:.0} mm from the skin; it needs {:.0} mm",
+                d.at_mm,
+                gap * 1e3,
+                DISPENSER_CLEARANCE * 1e3
+            ),
+        });
+    }
+    Ok((*d, arc, mesh))
+}
+
+/// One mesh of two, for the cameras.
+fn merge(a: &SurfaceMesh, b: &SurfaceMesh) -> Result<SurfaceMesh, SimError> {
+    let mut vertices = a.vertices();
+    let offset = vertices.len() as u32;
+    vertices.extend(b.vertices());
+    let triangles = a
+        .triangles()
+        .iter()
+        .copied()
+        .chain(b.triangles().iter().map(|t| t.map(|i| i + offset)))
+        .collect();
+    SurfaceMesh::new(vertices, triangles).map_err(|e| SimError::Mesh {
+        path: "skin and dispenser".into(),
+        message: e.to_string(),
+    })
 }
 
 /// The wrist camera: 6 cm behind and 4 cm beside the fingertip, looking along the tool z.

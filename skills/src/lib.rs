@@ -29,6 +29,7 @@ pub type Robot = Box<dyn hal::Hal>;
 pub fn register(registry: &mut Registry<Robot>) -> Result<(), RegistryError> {
     motion::move_to::register(registry)?;
     motion::move_hand::register(registry)?;
+    motion::safe_abort::register(registry)?;
     sensing::force_below::register(registry)?;
     sensing::scan_wound::register(registry)?;
     tape::measure_tape::register(registry)?;

@@ -4,8 +4,10 @@ mod demos;
 mod eval;
 mod eval_tid;
 mod graph;
+mod inspect;
 mod nodes;
 mod plan;
+mod procedures;
 mod run;
 mod train;
 mod validate;
@@ -38,8 +40,10 @@ enum Command {
     Nodes(nodes::Args),
     /// Draw a tree as a Graphviz dot or Mermaid graph.
     Graph(graph::Args),
-    /// Run a tree against the simulated robot.
+    /// Run a procedure (by catalog id) or a tree file against the simulated robot.
     Run(run::Args),
+    /// List the procedures a clinician can choose from, by wound site.
+    Procedures(procedures::Args),
     /// Preview one strip of tape: the placement plan, its residuals and reachability.
     Plan(plan::Args),
     /// Run batches of simulated trials and report them as the paper's tables.
@@ -48,6 +52,8 @@ enum Command {
     Demos(demos::Args),
     /// Train a learned policy from demonstrations.
     Train(train::Args),
+    /// Print a run's timeline and summary from its recording.
+    Inspect(inspect::Args),
 }
 
 /// Output for people or for tools, as `--format` of `nodes` and `validate`.
@@ -144,16 +150,36 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Nodes(a) => nodes::run(&a, io),
         Command::Graph(a) => graph::run(&a, io),
         Command::Run(a) => run::run(&a, io),
+        Command::Procedures(a) => procedures::run(&a, io),
         Command::Plan(a) => plan::run(&a, io),
         Command::Eval(a) => eval::run(&a, io),
         Command::Demos(a) => demos::run(&a, io),
         Command::Train(a) => train::run(&a, io),
+        Command::Inspect(a) => inspect::run(&a, io),
     }
 }
 
 /// Load tree `tree` (or the file's main) for running or drawing; warnings go to `io.err`.
 fn load_tree(path: &Path, tree: Option<&str>, io: &mut Io<'_>) -> Result<Tree<Robot>, CliError> {
+    load_tree_and_files(path, tree, io).map(|(t, _)| t)
+}
+
+/// (path, text) of a tree file and every file it includes.
+type TreeFiles = Vec<(String, String)>;
+
+/// [`load_tree`], with the files it read.
+fn load_tree_and_files(
+    path: &Path,
+    tree: Option<&str>,
+    io: &mut Io<'_>,
+) -> Result<(Tree<Robot>, TreeFiles), CliError> {
     let loaded = bt_core::load(&registry(), &FsProvider, path, tree)?;
     write!(io.err, "{}", io.renderer.render_report(&loaded.report))?;
-    Ok(loaded.tree)
+    let files = loaded
+        .report
+        .sources
+        .iter()
+        .map(|(_, f)| (f.path.display().to_string(), f.text.clone()))
+        .collect();
+    Ok((loaded.tree, files))
 }

@@ -1,17 +1,22 @@
-//! `redress run`: tick a tree against the simulated robot and say how it ended.
+//! `redress run`: run a procedure of the catalog, or any tree file, against the simulated
+//! robot (or a real one), with live progress, a final report and a recording.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use bt_core::duration::{format_duration, parse_duration};
-use bt_core::{Status, Tree};
+use bt_core::Status;
+use bt_core::duration::parse_duration;
 use sim_hal::{Scenario, Site};
 
-use super::{Exit, Io, load_tree};
+use super::{Exit, Io, load_tree_and_files};
+use crate::catalog::{self, Catalog, Procedure};
 use crate::progress::Progress;
-use crate::runner::{self, Finish, Outcome, Settings};
-use crate::world::{Telemetry, Watched, describe};
-use crate::{CliError, Robot, SimRobot};
+use crate::record::{Recorder, RunMeta, default_path};
+use crate::run_report::{Inputs, RunReport};
+use crate::runner::{self, Finish, Settings};
+use crate::steps::StepTracker;
+use crate::world::Watched;
+use crate::{CliError, Robot, SimRobot, TelemetryHandle};
 use hal::drivers::config::{Backend, HalConfig};
 use hal::drivers::real::RealHal;
 use hal::safety::SafetyConfig;
@@ -19,17 +24,21 @@ use hal::safety::SafetyConfig;
 /// Arguments of `redress run`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The tree file.
-    file: PathBuf,
+    /// A procedure's id from the catalog (`redress procedures`), or a tree file.
+    target: String,
+    /// The procedure catalog that ids are looked up in.
+    #[arg(long, value_name = "FILE", default_value = catalog::DEFAULT_PATH)]
+    catalog: PathBuf,
     /// Tree to run (default: the file's main).
     #[arg(long, value_name = "NAME")]
     tree: Option<String>,
-    /// A scenario file (site, tissue, noise, faults, seed) for the simulator.
+    /// A scenario file (site, tissue, noise, faults, seed) for the simulator; a procedure
+    /// brings its own.
     #[arg(long, value_name = "FILE", conflicts_with = "site")]
     scenario: Option<PathBuf>,
-    /// Wound site of the default scenario.
-    #[arg(long, value_enum, default_value_t = SiteArg::Leg)]
-    site: SiteArg,
+    /// Wound site of the default scenario, for a tree file run without `--scenario`.
+    #[arg(long, value_enum)]
+    site: Option<SiteArg>,
     /// Seed of the simulation (default 0, or the scenario file's seed).
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
@@ -37,7 +46,7 @@ pub struct Args {
     #[arg(long, value_name = "DURATION", default_value = "10ms", value_parser = tick_period)]
     tick: Duration,
     /// Give up (and halt the tree) when it is still running after this long, e.g. `10min`.
-    #[arg(long, value_name = "DURATION", default_value = "600s", value_parser = parse_duration)]
+    #[arg(long, value_name = "DURATION", default_value = "900s", value_parser = parse_duration)]
     max_time: Duration,
     /// Pace the simulation so that it runs no faster than real time.
     #[arg(long)]
@@ -46,7 +55,13 @@ pub struct Args {
     /// drivers it lists (the README's "Running on a real robot").
     #[arg(long, value_name = "FILE")]
     hal: Option<PathBuf>,
-    /// Do not print log lines and leaf transitions while running.
+    /// Where to write the run's recording (MCAP; default `runs/<tree>-<seed>.mcap`).
+    #[arg(long, value_name = "PATH", conflicts_with = "no_record")]
+    record: Option<PathBuf>,
+    /// Do not record the run.
+    #[arg(long)]
+    no_record: bool,
+    /// Do not print log lines and transitions while running.
     #[arg(long, short)]
     quiet: bool,
 }
@@ -83,69 +98,163 @@ fn tick_period(s: &str) -> Result<Duration, String> {
     }
 }
 
+/// What `target` names: a tree file, or a procedure of the catalog.
+enum Target {
+    File(PathBuf),
+    Procedure(Box<Procedure>),
+}
+
 impl Args {
-    /// The scenario to simulate: the file, or the site's default; `--seed` wins.
-    fn scenario(&self) -> Result<Scenario, CliError> {
-        let mut s = match &self.scenario {
-            Some(path) => Scenario::load(path)?,
-            None => Scenario::new(self.site.into(), 0),
+    /// A tree file when the target is a file (or looks like one), else the catalog's
+    /// procedure of that id.
+    fn target(&self) -> Result<Target, CliError> {
+        let path = Path::new(&self.target);
+        if path.is_file() || self.target.ends_with(".ron") || self.target.contains('/') {
+            return Ok(Target::File(path.to_path_buf()));
+        }
+        let catalog = Catalog::load(&self.catalog)?;
+        match catalog.find(&self.target) {
+            Some(p) => {
+                if self.site.is_some() {
+                    return Err(CliError::Usage(format!(
+                        "--site is for tree files: procedure `{}` is for the {:?}",
+                        p.id, p.site
+                    )));
+                }
+                Ok(Target::Procedure(Box::new(p.clone())))
+            }
+            None => {
+                let ids = catalog.ids();
+                let near =
+                    bt_core::syntax::suggest::did_you_mean(&self.target, ids.iter().copied())
+                        .map(|help| format!(" ({help})"))
+                        .unwrap_or_default();
+                Err(CliError::Usage(format!(
+                    "`{}` is neither a tree file nor a procedure of {}{near}; its procedures: {}",
+                    self.target,
+                    self.catalog.display(),
+                    ids.join(", ")
+                )))
+            }
+        }
+    }
+
+    /// The scenario to simulate: `--scenario`, the procedure's, or the site's default;
+    /// `--seed` wins.
+    fn scenario(&self, procedure: Option<&Procedure>) -> Result<(Scenario, String), CliError> {
+        let file = self
+            .scenario
+            .clone()
+            .or_else(|| procedure.map(|p| p.scenario.clone()));
+        let (mut s, text) = match &file {
+            Some(path) => {
+                let s = Scenario::load(path)?;
+                let text = std::fs::read_to_string(path).unwrap_or_default();
+                (s, text)
+            }
+            None => {
+                let site = self.site.unwrap_or(SiteArg::Leg).into();
+                (Scenario::new(site, 0), String::new())
+            }
         };
+        if let Some(p) = procedure {
+            p.apply_to_scenario(&mut s);
+        }
         if let Some(seed) = self.seed {
             s.seed = seed;
         }
-        Ok(s)
+        let text = if text.is_empty() {
+            ron::ser::to_string_pretty(&s, ron::ser::PrettyConfig::default()).unwrap_or_default()
+        } else {
+            text
+        };
+        Ok((s, text))
     }
 }
 
-pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
-    let mut tree = load_tree(&args.file, args.tree.as_deref(), io)?;
+/// The robot a run acts on, with what is needed to report on it.
+struct World {
+    robot: Robot,
+    telemetry: TelemetryHandle,
+    words: String,
+    scenario: String,
+    seed: Option<u64>,
+}
+
+fn world(args: &Args, procedure: Option<&Procedure>) -> Result<World, CliError> {
     let config = match &args.hal {
         Some(path) => Some(HalConfig::load(path)?),
         None => None,
     };
-    let (world, telemetry, mut robot) = match config {
-        Some(c) if c.backend == Backend::Real => {
-            if args.scenario.is_some() || args.realtime {
-                return Err(CliError::Usage(
-                    "--scenario and --realtime are for the simulator; this HAL configuration is a real robot".into(),
-                ));
-            }
-            let real = RealHal::open(&c)?;
-            let region = Site::from(args.site).region();
-            let mut safety = SafetyConfig::for_region(region);
-            if let Some(ms) = c.force_deadline_ms {
-                safety.staleness = Duration::from_secs_f64(ms * 1e-3);
-            }
-            let watched = Watched::wrap(real, safety);
-            let world = format!(
-                "robot: real ({}), body region {region:?}",
-                args.hal
-                    .as_deref()
-                    .unwrap_or_else(|| std::path::Path::new("?"))
-                    .display()
-            );
-            let telemetry = watched.telemetry();
-            (world, telemetry, Box::new(watched) as Robot)
+    if let Some(c) = config.filter(|c| c.backend == Backend::Real) {
+        if args.scenario.is_some() || args.realtime || procedure.is_some() && args.seed.is_some() {
+            return Err(CliError::Usage(
+                "--scenario, --seed and --realtime are for the simulator; this HAL configuration is a real robot".into(),
+            ));
         }
-        _ => {
-            let scenario = args.scenario()?;
-            let sim = SimRobot::new(scenario)?;
-            let world = match &args.scenario {
-                Some(path) => format!(
-                    "simulation: {} (seed {})",
-                    path.display(),
-                    sim.scenario().seed
-                ),
-                None => format!(
-                    "simulation: {:?} (seed {})",
-                    sim.scenario().site,
-                    sim.scenario().seed
-                ),
-            };
-            let telemetry = sim.telemetry();
-            (world, telemetry, sim.into_robot())
+        let real = RealHal::open(&c)?;
+        let site =
+            procedure.map_or_else(|| Site::from(args.site.unwrap_or(SiteArg::Leg)), |p| p.site);
+        let region = site.region();
+        let mut safety = SafetyConfig::for_region(region);
+        if let Some(ms) = c.force_deadline_ms {
+            safety.staleness = Duration::from_secs_f64(ms * 1e-3);
         }
+        let watched = Watched::wrap(real, safety);
+        let words = format!(
+            "robot: real ({}), body region {region:?}",
+            args.hal
+                .as_deref()
+                .unwrap_or_else(|| Path::new("?"))
+                .display()
+        );
+        let telemetry = watched.telemetry();
+        return Ok(World {
+            robot: Box::new(watched),
+            telemetry,
+            words,
+            scenario: String::new(),
+            seed: None,
+        });
+    }
+    let (scenario, text) = args.scenario(procedure)?;
+    let sim = SimRobot::new(scenario)?;
+    let seed = sim.scenario().seed;
+    let from = args
+        .scenario
+        .clone()
+        .or_else(|| procedure.map(|p| p.scenario.clone()));
+    let words = match from {
+        Some(path) => format!("simulation: {} (seed {seed})", path.display()),
+        None => format!("simulation: {:?} (seed {seed})", sim.scenario().site),
     };
+    let telemetry = sim.telemetry();
+    Ok(World {
+        robot: sim.into_robot(),
+        telemetry,
+        words,
+        scenario: text,
+        seed: Some(seed),
+    })
+}
+
+pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
+    let target = args.target()?;
+    let (file, procedure) = match &target {
+        Target::File(f) => (f.clone(), None),
+        Target::Procedure(p) => (p.tree.clone(), Some(p.as_ref())),
+    };
+    let (mut tree, files) = load_tree_and_files(&file, args.tree.as_deref(), io)?;
+    if let Some(p) = procedure {
+        p.apply_to_tree(&mut tree)?;
+    }
+    let World {
+        mut robot,
+        telemetry,
+        words,
+        scenario,
+        seed,
+    } = world(args, procedure)?;
     // Ticks shorter than one control step would tick the tree again with no robot time
     // passed: the tree would see a frozen world.
     let period = robot.control_period();
@@ -158,118 +267,82 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         )?;
         return Ok(Exit::Invalid);
     }
+    let id = procedure.map(|p| p.id.clone());
+    let mut recorder = if args.no_record {
+        None
+    } else {
+        let path = args
+            .record
+            .clone()
+            .unwrap_or_else(|| default_path(id.as_deref().unwrap_or(tree.name()), seed));
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        let meta = RunMeta {
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+            procedure: id.clone(),
+            tree: tree.name().to_string(),
+            files,
+            scenario,
+            seed,
+        };
+        let r = Recorder::create(&path, &meta, tree.nodes(), &mut robot, &telemetry)?;
+        tree.add_observer(r.observer());
+        Some((r, path))
+    };
+    let live = (!args.quiet).then(|| telemetry.clone());
+    let (tracker, steps) = StepTracker::new(tree.nodes(), live);
+    tree.add_observer(Box::new(tracker));
     if !args.quiet {
-        let progress = Progress::stderr(tree.nodes());
-        tree.add_observer(Box::new(progress));
+        tree.add_observer(Box::new(Progress::stderr(tree.nodes())));
     }
     let settings = Settings {
         tick: args.tick,
         max_time: args.max_time,
         realtime: args.realtime,
     };
-    let outcome = runner::run(&mut tree, &mut robot, &settings);
-    let record = telemetry.snapshot();
+    runner::catch_interrupts().map_err(CliError::Usage)?;
+    let outcome = match recorder.as_mut() {
+        Some((r, _)) => runner::run_with(&mut tree, &mut robot, &settings, &mut |robot, now| {
+            r.after_tick(robot, now)
+        }),
+        None => runner::run(&mut tree, &mut robot, &settings),
+    };
     // The strips as they lie at the end, failed run or not.
     let strips = robot
         .tape_inspector()
         .and_then(|t| t.inspect())
         .unwrap_or_default();
-    summarise(&tree, &outcome, &world, &record, &strips, io)?;
-    Ok(match outcome.finish {
-        // A tree that forced its way past a safety stop did not succeed: the robot is
-        // stopped and waits for a person.
-        Finish::Done(Status::Success) if record.safety_fault.is_none() => Exit::Success,
-        Finish::Done(_) | Finish::StillRunning | Finish::Backend(_) => Exit::Failure,
-    })
+    let record = telemetry.snapshot();
+    let report = RunReport::new(Inputs {
+        tree: &tree,
+        outcome: &outcome,
+        world: &words,
+        procedure: id.as_deref(),
+        telemetry: &record,
+        steps: &steps,
+        strips: &strips,
+    });
+    report.render(io.out, Some(outcome.wall))?;
+    if let Some((r, path)) = recorder {
+        let bytes = r.finish(&serde_json::to_value(&report)?)?;
+        writeln!(
+            io.out,
+            "recording: {} ({:.1} MB; `redress inspect {}`)",
+            path.display(),
+            bytes as f64 / 1e6,
+            path.display()
+        )?;
+    }
+    Ok(exit(&outcome.finish, outcome.interrupted, &record))
 }
 
-fn summarise(
-    tree: &Tree<Robot>,
-    o: &Outcome,
-    world: &str,
-    t: &Telemetry,
-    strips: &[hal::StripReport],
-    io: &mut Io<'_>,
-) -> std::io::Result<()> {
-    let out = &mut *io.out;
-    match &o.finish {
-        Finish::Done(s) => writeln!(out, "result: {s}")?,
-        Finish::StillRunning => writeln!(
-            out,
-            "result: still running after {} (halted)",
-            format_duration(o.elapsed)
-        )?,
-        Finish::Backend(e) => writeln!(out, "result: robot failure (halted): {e}")?,
+/// The exit code: 0 only for a tree that succeeded with no safety fault left.
+fn exit(finish: &Finish, interrupted: bool, t: &crate::Telemetry) -> Exit {
+    match finish {
+        // A tree that forced its way past a safety stop did not succeed: the robot is
+        // stopped and waits for a person.
+        Finish::Done(Status::Success) if t.safety_fault.is_none() && !interrupted => Exit::Success,
+        Finish::Done(_) | Finish::StillRunning | Finish::Backend(_) => Exit::Failure,
     }
-    writeln!(out, "tree: {}", tree.name())?;
-    writeln!(out, "{world}")?;
-    writeln!(out, "ticks: {}", o.ticks)?;
-    let kind = if t.knows_skin_force {
-        "simulated"
-    } else {
-        "robot"
-    };
-    writeln!(out, "{kind} time: {:.3}s", o.elapsed.as_secs_f64())?;
-    writeln!(out, "wall time: {:.3}s", o.wall.as_secs_f64())?;
-    if t.knows_skin_force {
-        let when = if t.peak_skin_force > 0.0 {
-            format!(" at {:.3}s", t.peak_skin_force_at.as_secs_f64())
-        } else {
-            String::new()
-        };
-        writeln!(
-            out,
-            "peak skin force: {:.2} N{when} (true contact force, from the simulator)",
-            t.peak_skin_force
-        )?;
-    } else {
-        writeln!(
-            out,
-            "peak skin force: not known on a real robot (see the F/T peak)"
-        )?;
-    }
-    writeln!(
-        out,
-        "peak F/T force: {:.2} N (measured, with sensor noise)",
-        t.peak_ft_force
-    )?;
-    for (i, r) in strips.iter().enumerate() {
-        writeln!(
-            out,
-            "strip {}: {:.0} mm, coverage {:.1} %, {} wrinkles ({:.0} mm), {:.0} mm bridged, peak force {:.1} N, removal force {:.1} N{}",
-            i + 1,
-            r.length * 1e3,
-            r.coverage * 100.0,
-            r.wrinkles,
-            r.wrinkled * 1e3,
-            r.bridged * 1e3,
-            r.peak_force,
-            r.removal_force,
-            if r.held { " (still held)" } else { "" }
-        )?;
-    }
-    if t.safety_events.is_empty() {
-        writeln!(out, "safety events: none")?;
-    } else {
-        writeln!(out, "safety events:")?;
-        for e in &t.safety_events {
-            writeln!(out, "  {:.3}s  {}", e.time.as_secs_f64(), describe(&e.kind))?;
-        }
-    }
-    if let Some(fault) = &t.safety_fault {
-        writeln!(out, "safety fault: {fault} (still active)")?;
-    }
-    if o.finish == Finish::Done(Status::Failure) {
-        match tree.failure() {
-            Some(f) => {
-                writeln!(out, "failed node: {}", f.path)?;
-                if let Some(n) = tree.nodes().get(f.node.index()) {
-                    writeln!(out, "  written at: {}", n.location)?;
-                }
-                writeln!(out, "reason: [{}] {}", f.reason.code, f.reason.message)?;
-            }
-            None => writeln!(out, "reason: unknown (no node recorded a failure)")?,
-        }
-    }
-    Ok(())
 }

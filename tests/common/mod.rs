@@ -5,8 +5,14 @@
 
 use std::process::{Command, Output};
 
-/// Run `redress ARGS` without colours.
+/// Run `redress ARGS` without colours. A `run` records only where a test asks it to
+/// (`--record`): parallel tests must not all write `runs/<tree>-0.mcap` in the repository.
 pub fn redress(args: &[&str]) -> Output {
+    let mut args = args.to_vec();
+    if args.first() == Some(&"run") && !args.contains(&"--record") && !args.contains(&"--no-record")
+    {
+        args.push("--no-record");
+    }
     Command::new(env!("CARGO_BIN_EXE_redress"))
         .args(args)
         .env("NO_COLOR", "1")

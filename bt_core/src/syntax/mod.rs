@@ -8,7 +8,7 @@ pub mod model;
 pub(crate) mod palette;
 pub mod parser;
 pub mod source;
-mod suggest;
+pub mod suggest;
 
 use std::collections::{HashMap, HashSet};
 use std::path::Path;

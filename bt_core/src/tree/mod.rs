@@ -306,6 +306,10 @@ impl<W> Tree<W> {
 
     /// Record that a failure starts at `id` (not propagated from a child).
     pub(crate) fn fail_here(&mut self, id: usize, reason: Failure) -> Status {
+        let path = &self.info[id].path;
+        for o in &mut self.observers {
+            o.on_failure(self.now, NodeId(id as u32), path, &reason);
+        }
         self.failure = Some((id as u32, reason));
         Status::Failure
     }

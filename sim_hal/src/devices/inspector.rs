@@ -13,6 +13,10 @@ pub struct SimInspector {
     pub(crate) tapes: Vec<SimTape>,
     pub(crate) peak: Vec<f64>,
     pub(crate) edge: Option<TapeEdge>,
+    /// The dispenser roll's end (`Scenario::dispenser`), beside the skin's.
+    pub(crate) roll_edge: Option<TapeEdge>,
+    /// Whether the nail last touched the dispenser's roll rather than the skin.
+    pub(crate) nail_on_roll: bool,
     pub(crate) dressing: Option<Dressing>,
     pub(crate) gauze: Option<SimGauze>,
 }
@@ -36,9 +40,14 @@ impl TapeInspector for SimInspector {
             .map(|(t, p)| t.report(*p))
             .collect())
     }
-    /// The detached length: the nail's lifted end and the peeled dressing's front are one.
+    /// The detached length of the end the nail last worked on (the skin's strip, or the
+    /// dispenser's roll): the nail's lifted end and the peeled dressing's front are one.
     fn lifted_edge(&mut self) -> Result<Option<f64>, HalError> {
-        Ok(self.edge.as_ref().map(|e| e.lifted()))
+        let edge = match (&self.roll_edge, self.nail_on_roll) {
+            (Some(roll), true) => Some(roll),
+            _ => self.edge.as_ref().or(self.roll_edge.as_ref()),
+        };
+        Ok(edge.map(|e| e.lifted()))
     }
     fn dressing(&mut self) -> Result<Option<DressingReport>, HalError> {
         Ok(self.dressing_report())

@@ -33,7 +33,7 @@ use super::end_line::end_line;
 use super::polyline::Pixel;
 use crate::Robot;
 use crate::fail::{self, check_literal, point, positive_force, read};
-use crate::motion::straight::{hold_on_halt, progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight, transit};
 
 /// Node type name in tree files.
 pub const NAME: &str = "AlignFingertip";
@@ -300,7 +300,14 @@ impl Leaf<Robot> for AlignFingertip {
             return Err(Failure::new("safety", format!("motion refused: {why}")));
         }
         let down = UnitQuaternion::from_euler_angles(PI, 0.0, 0.0);
-        move_hand(cx, Pose::from_parts((near + Vec3::z() * h).into(), down))?;
+        // From wherever the hand was (the patient, or the dispenser) to over the tape.
+        transit(
+            cx,
+            ArmId::Hand,
+            Pose::from_parts((near + Vec3::z() * h).into(), down),
+            SPEED,
+            "alignment move",
+        )?;
         self.phase = Some(Phase::Viewing);
         Ok(Status::Running)
     }

@@ -1,4 +1,5 @@
-//! GraspTape: pinch the flap a nail has lifted, and check the grasp with a short pull.
+//! GraspTape: pinch the flap a nail has lifted, and check the grasp with a short pull;
+//! GraspTail: the same pinch on the tape hanging from a dispenser's blade after a cut.
 //!
 //! 1. Thumb and index open; the hand's tool (the index fingertip) goes 15 mm above the
 //!    flap at `depth_mm` from the tape's end, then down onto it at 5 mm/s.
@@ -12,6 +13,14 @@
 //! ScratchTapeEdge (`lifted_mm`: a flap shorter than `depth_mm` + 2 mm cannot be pinched
 //! there: `port`). Writes the pinch point (`grip`) and the pull's force. Failure codes:
 //! `miss`, `slip`, `safety`, `unreachable`, `stopped`, `hal`, `port`.
+//!
+//! GraspTail takes the next strip from a roll on a dispenser: after a cut the roll's new
+//! end hangs from the roll to the blade (`Hal::cutter`), along the direction the tape was
+//! pulled out (`normal`: AlignFingertip's at the roll's end). The pinch point is `back_mm`
+//! from the blade back along it; the fingertip, turned to point along −`normal` as the
+//! first grasp on the roll held it, comes down the hanging tape from beyond the blade,
+//! and thumb and index close across its faces; the test pull is along `normal`, as for a
+//! flap. No nail is needed: the tail already hangs free.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -21,11 +30,12 @@ use bt_core::{
     PortSpec, PortType, Registry, RegistryError, Status,
 };
 use hal::{ArmId, Pose, Vec3};
+use nalgebra::UnitQuaternion;
 
 use super::pinch::{HELD, pinch_force, set_pinch};
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
-use crate::motion::straight::{hold_on_halt, progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight, transit};
 use crate::sensing::ft_force;
 use hal::device::{NEWTONS_PER_FORCE_UNIT, PINCH_DOFS};
 
@@ -51,12 +61,35 @@ enum Phase {
     Pulling { grip: Vec3 },
 }
 
+/// Node type name of the dispenser-tail variant.
+pub const TAIL: &str = "GraspTail";
+
+/// What the pinch aims at.
+enum Aim {
+    /// A flap a nail lifted off a surface.
+    Flap {
+        tape_end: Input<Arc<[f64]>>,
+        inward: Input<Arc<[f64]>>,
+        lifted_mm: Input<f64>,
+        depth_mm: Input<f64>,
+    },
+    /// The tail hanging from the dispenser's blade.
+    Tail { back_mm: Input<f64> },
+}
+
+/// Where to pinch and how to come at it.
+struct Target {
+    /// The pinch point.
+    grip: Vec3,
+    /// Unit direction from the pinch point to where the fingertip comes from.
+    approach: Vec3,
+    /// The tool's orientation for the pinch.
+    rotation: UnitQuaternion<f64>,
+}
+
 struct GraspTape {
-    tape_end: Input<Arc<[f64]>>,
-    inward: Input<Arc<[f64]>>,
+    aim: Aim,
     normal: Input<Arc<[f64]>>,
-    lifted_mm: Input<f64>,
-    depth_mm: Input<f64>,
     angle: Input<i64>,
     force: Input<f64>,
     pull_mm: Input<f64>,
@@ -78,35 +111,62 @@ fn pinch_newtons(v: &f64) -> Result<f64, String> {
 }
 
 impl GraspTape {
-    /// The pinch point on the flap and the tool pose that puts the index fingertip there
-    /// (the tool keeps its orientation from the alignment).
-    fn target(&self, cx: &mut Ctx<'_, Robot>) -> Result<(Vec3, Vec3), Failure> {
-        let end = read(cx, &self.tape_end, point)?;
-        let inward = read(cx, &self.inward, point)?;
+    /// The pinch point and the fingertip's approach: over a flap along its surface's
+    /// normal with the tool as the alignment turned it, or down the dispenser's tail with
+    /// the tool turned to point along it.
+    fn target(&self, cx: &mut Ctx<'_, Robot>) -> Result<Target, Failure> {
         let normal = read(cx, &self.normal, point)?
             .try_normalize(1e-9)
             .ok_or_else(|| fail::port("normal", "is zero"))?;
-        let lifted = read(cx, &self.lifted_mm, in_range(0.0, 1000.0, "mm"))? * 1e-3;
-        let depth = read(cx, &self.depth_mm, in_range(1.0, 50.0, "mm"))? * 1e-3;
-        if lifted < depth + 0.002 {
-            return Err(fail::port(
-                "lifted_mm",
-                format!(
-                    "a flap of {:.1} mm cannot be pinched {:.1} mm from its end",
-                    lifted * 1e3,
-                    depth * 1e3
-                ),
-            ));
+        let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
+        match &self.aim {
+            Aim::Flap {
+                tape_end,
+                inward,
+                lifted_mm,
+                depth_mm,
+            } => {
+                let end = read(cx, tape_end, point)?;
+                let inward = read(cx, inward, point)?;
+                let lifted = read(cx, lifted_mm, in_range(0.0, 1000.0, "mm"))? * 1e-3;
+                let depth = read(cx, depth_mm, in_range(1.0, 50.0, "mm"))? * 1e-3;
+                if lifted < depth + 0.002 {
+                    return Err(fail::port(
+                        "lifted_mm",
+                        format!(
+                            "a flap of {:.1} mm cannot be pinched {:.1} mm from its end",
+                            lifted * 1e3,
+                            depth * 1e3
+                        ),
+                    ));
+                }
+                let u = across_normal(&inward, &normal, "inward")?;
+                Ok(Target {
+                    grip: end + u * depth,
+                    approach: normal,
+                    rotation: tool.rotation,
+                })
+            }
+            Aim::Tail { back_mm } => {
+                let blade = cx.world.cutter().map_err(fail::hal)?.blade();
+                let back = read(cx, back_mm, in_range(2.0, 100.0, "mm"))? * 1e-3;
+                // The smallest turn that points the tool along −normal (a half turn about
+                // x when it points the other way).
+                let z = tool.rotation * Vec3::z();
+                let turn = UnitQuaternion::rotation_between(&z, &-normal).unwrap_or_else(|| {
+                    UnitQuaternion::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI)
+                });
+                Ok(Target {
+                    grip: blade - normal * back,
+                    approach: normal,
+                    rotation: turn * tool.rotation,
+                })
+            }
         }
-        let u = (inward - normal * inward.dot(&normal))
-            .try_normalize(1e-9)
-            .ok_or_else(|| fail::port("inward", "runs along the normal"))?;
-        Ok((end + u * depth, normal))
     }
 
-    fn tool_at(cx: &mut Ctx<'_, Robot>, p: Vec3) -> Result<Pose, Failure> {
-        let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
-        Ok(Pose::from_parts(p.into(), tool.rotation))
+    fn tool_at(t: &Target, p: Vec3) -> Pose {
+        Pose::from_parts(p.into(), t.rotation)
     }
 
     fn step(&mut self, cx: &mut Ctx<'_, Robot>, phase: Phase) -> Result<Option<Phase>, Failure> {
@@ -117,11 +177,11 @@ impl GraspTape {
                 if !open && cx.now().saturating_sub(since) < CLOSING {
                     return Ok(Some(phase));
                 }
-                let (grip, normal) = self.target(cx)?;
+                let t = self.target(cx)?;
                 let pad = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.pad();
-                let above = Self::tool_at(cx, grip + normal * (pad + ABOVE))?;
-                straight(cx, ArmId::Hand, above, TRAVEL, "move over the flap")?;
-                Ok(Some(Phase::Above { grip }))
+                let above = Self::tool_at(&t, t.grip + t.approach * (pad + ABOVE));
+                transit(cx, ArmId::Hand, above, TRAVEL, "move over the flap")?;
+                Ok(Some(Phase::Above { grip: t.grip }))
             }
             Phase::Above { grip } => {
                 if progress(cx, ArmId::Hand)?.is_none() {
@@ -133,9 +193,9 @@ impl GraspTape {
                     .force_torque()
                     .and_then(|ft| ft.bias())
                     .map_err(fail::hal)?;
-                let normal = read(cx, &self.normal, point)?.normalize();
+                let t = self.target(cx)?;
                 let pad = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.pad();
-                let down = Self::tool_at(cx, grip + normal * pad)?;
+                let down = Self::tool_at(&t, grip + t.approach * pad);
                 straight(cx, ArmId::Hand, down, DESCENT, "descent onto the flap")?;
                 Ok(Some(Phase::Descending { grip }))
             }
@@ -162,7 +222,7 @@ impl GraspTape {
                 if force < HELD {
                     return Err(Failure::new(
                         "miss",
-                        "thumb and index closed on nothing: no flap between them",
+                        "thumb and index closed on nothing: no tape between them",
                     ));
                 }
                 let normal = read(cx, &self.normal, point)?.normalize();
@@ -186,7 +246,7 @@ impl GraspTape {
                 if force < HELD {
                     return Err(Failure::new(
                         "slip",
-                        "the flap slipped out of the pinch during the test pull",
+                        "the tape slipped out of the pinch during the test pull",
                     ));
                 }
                 if pulled < min {
@@ -240,21 +300,45 @@ impl Leaf<Robot> for GraspTape {
     }
 }
 
+/// The across-the-normal part of `v`, unit length.
+fn across_normal(v: &Vec3, normal: &Vec3, port: &str) -> Result<Vec3, Failure> {
+    (v - normal * v.dot(normal))
+        .try_normalize(1e-9)
+        .ok_or_else(|| fail::port(port, "runs along the normal"))
+}
+
 fn build(p: &PortBindings<'_>) -> Result<GraspTape, BuildError> {
-    for name in ["tape_end", "inward", "normal"] {
+    for name in ["tape_end", "inward"] {
         check_literal(p, name, point)?;
     }
     check_literal(p, "depth_mm", in_range(1.0, 50.0, "mm"))?;
+    let aim = Aim::Flap {
+        tape_end: p.input("tape_end")?,
+        inward: p.input("inward")?,
+        lifted_mm: p.input("lifted_mm")?,
+        depth_mm: p.input("depth_mm")?,
+    };
+    build_with(p, aim)
+}
+
+fn build_tail(p: &PortBindings<'_>) -> Result<GraspTape, BuildError> {
+    check_literal(p, "back_mm", in_range(2.0, 100.0, "mm"))?;
+    let aim = Aim::Tail {
+        back_mm: p.input("back_mm")?,
+    };
+    build_with(p, aim)
+}
+
+/// The ports both variants share.
+fn build_with(p: &PortBindings<'_>, aim: Aim) -> Result<GraspTape, BuildError> {
+    check_literal(p, "normal", point)?;
     check_literal(p, "angle", angle)?;
     check_literal(p, "force", pinch_newtons)?;
     check_literal(p, "pull_mm", in_range(0.5, 20.0, "mm"))?;
     check_literal(p, "min_pull_force", positive_force)?;
     Ok(GraspTape {
-        tape_end: p.input("tape_end")?,
-        inward: p.input("inward")?,
+        aim,
         normal: p.input("normal")?,
-        lifted_mm: p.input("lifted_mm")?,
-        depth_mm: p.input("depth_mm")?,
         angle: p.input("angle")?,
         force: p.input("force")?,
         pull_mm: p.input("pull_mm")?,
@@ -267,8 +351,7 @@ fn build(p: &PortBindings<'_>) -> Result<GraspTape, BuildError> {
 
 /// The GraspTape manifest.
 pub fn manifest() -> NodeManifest {
-    let list = |name, doc| PortSpec::input(name, PortType::FloatList, doc).required();
-    NodeManifest::action(
+    let m = NodeManifest::action(
         NAME,
         "Pinches the flap a nail lifted (thumb and index, to `angle` with `force` N), \
          `depth_mm` from the tape's end, and checks the grasp with a `pull_mm` pull that \
@@ -297,8 +380,42 @@ pub fn manifest() -> NodeManifest {
             "Pinch this far from the end, mm.",
         )
         .default(3.0),
+    );
+    shared_ports(m)
+}
+
+/// The GraspTail manifest.
+pub fn tail_manifest() -> NodeManifest {
+    let m = NodeManifest::action(
+        TAIL,
+        "Pinches the tape hanging from the dispenser's blade after a cut, `back_mm` from the \
+         blade back along `normal` (the direction the tape was pulled out), the fingertip \
+         coming down the tape from beyond the blade, and checks the grasp with a `pull_mm` \
+         pull along `normal` that must feel `min_pull_force`. Fails with `miss` or `slip`.",
     )
+    .asynchronous()
+    .port(list(
+        "normal",
+        "Direction the tape was pulled out of the roll (AlignFingertip's normal at the roll's end).",
+    ))
     .port(
+        PortSpec::input(
+            "back_mm",
+            PortType::Float,
+            "Pinch this far from the blade, towards the roll, mm.",
+        )
+        .default(12.0),
+    );
+    shared_ports(m)
+}
+
+fn list(name: &'static str, doc: &'static str) -> PortSpec {
+    PortSpec::input(name, PortType::FloatList, doc).required()
+}
+
+/// Pinch, test pull and outputs: the same for a flap and a tail.
+fn shared_ports(m: NodeManifest) -> NodeManifest {
+    m.port(
         PortSpec::input(
             "angle",
             PortType::Int,
@@ -319,7 +436,7 @@ pub fn manifest() -> NodeManifest {
     .port(PortSpec::output(
         "grip",
         PortType::FloatList,
-        "Where the flap is pinched [x, y, z], m.",
+        "Where the tape is pinched [x, y, z], m.",
     ))
     .port(PortSpec::output(
         "pull_force",
@@ -328,7 +445,8 @@ pub fn manifest() -> NodeManifest {
     ))
 }
 
-/// Register GraspTape.
+/// Register GraspTape and GraspTail.
 pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
-    r.register(manifest(), build)
+    r.register(manifest(), build)?;
+    r.register(tail_manifest(), build_tail)
 }

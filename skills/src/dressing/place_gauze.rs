@@ -20,7 +20,7 @@ use nalgebra::{Rotation3, UnitQuaternion};
 
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, read};
-use crate::motion::straight::{hold_on_halt, progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight, transit};
 
 /// Node type name in tree files.
 pub const NAME: &str = "PlaceGauze";
@@ -144,7 +144,7 @@ impl Leaf<Robot> for PlaceGauze {
         let arm = cx.world.arm(ArmId::Gripper).map_err(fail::hal)?;
         let (pad, tool) = (arm.pad(), arm.state().tool);
         let above = facing(at, n, pad, ABOVE, &tool.rotation);
-        straight(cx, ArmId::Gripper, above, TRAVEL, "over the wound")?;
+        transit(cx, ArmId::Gripper, above, TRAVEL, "over the wound")?;
         self.phase = Some(Phase::Above { at, n });
         Ok(Status::Running)
     }

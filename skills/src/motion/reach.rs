@@ -1,11 +1,11 @@
 //! Whole-path reachability, checked before an arm moves.
 
 use bt_core::Failure;
-use hal::kinematics::{IkConfig, check_trajectory};
+use hal::kinematics::{IkConfig, Unreachable, check_trajectory};
 use hal::{ArmId, Waypoint};
 
 use crate::Robot;
-use crate::fail::{self, arm_name};
+use crate::fail::arm_name;
 
 /// Distance from the joint position limits a checked path must keep, rad. A path that
 /// needs a joint right at its limit is at the edge of the workspace: the arm's own
@@ -23,7 +23,24 @@ pub(crate) fn check_path(
     path: &[Waypoint],
     what: &str,
 ) -> Result<(), Failure> {
-    let arm = robot.arm(id).map_err(fail::hal)?;
+    reach(robot, id, path).map_err(|e| unreachable(id, what, path.len(), &e))
+}
+
+/// The `unreachable` failure of a path `len` waypoints long.
+pub(crate) fn unreachable(id: ArmId, what: &str, len: usize, e: &Unreachable) -> Failure {
+    Failure::new(
+        "unreachable",
+        format!("{} arm, {what} of {len} waypoints: {e}", arm_name(id)),
+    )
+}
+
+/// [`check_path`]'s check, with the kinematics' own reason for a path it rejects.
+pub(crate) fn reach(robot: &mut Robot, id: ArmId, path: &[Waypoint]) -> Result<(), Unreachable> {
+    let arm = match robot.arm(id) {
+        Ok(arm) => arm,
+        // A missing arm fails when the path is commanded, with the HAL's own message.
+        Err(_) => return Ok(()),
+    };
     let Some(chain) = arm.kinematics() else {
         return Ok(());
     };
@@ -40,15 +57,5 @@ pub(crate) fn check_path(
         limit_margin: LIMIT_MARGIN,
         ..IkConfig::default()
     };
-    check_trajectory(&chain, &q0, &local, &cfg).map_err(|e| {
-        Failure::new(
-            "unreachable",
-            format!(
-                "{} arm, {what} of {} waypoints: {e}",
-                arm_name(id),
-                local.len()
-            ),
-        )
-    })?;
-    Ok(())
+    check_trajectory(&chain, &q0, &local, &cfg).map(|_| ())
 }

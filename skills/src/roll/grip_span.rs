@@ -18,7 +18,7 @@ use nalgebra::{Rotation3, UnitQuaternion};
 
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, read};
-use crate::motion::straight::{hold_on_halt, progress, straight};
+use crate::motion::straight::{hold_on_halt, progress, straight, transit};
 
 /// Node type name in tree files.
 pub const NAME: &str = "GripSpan";
@@ -76,7 +76,7 @@ impl Leaf<Robot> for GripSpan {
         ]));
         let down = Pose::from_parts((at - z * pad).into(), r);
         let above = Pose::from_parts((at - z * (pad + ABOVE)).into(), r);
-        straight(cx, ArmId::Gripper, above, TRAVEL, "over the span")?;
+        transit(cx, ArmId::Gripper, above, TRAVEL, "over the span")?;
         self.phase = Some(Phase::Above { down });
         Ok(Status::Running)
     }

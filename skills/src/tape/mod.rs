@@ -3,7 +3,7 @@
 
 pub mod bimanual_place;
 pub mod measure_tape;
-mod path;
+pub(crate) mod path;
 pub mod press_along_tape;
 pub mod strategy;
 pub mod strip_slot;

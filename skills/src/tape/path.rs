@@ -12,11 +12,15 @@ pub(crate) const TRAVEL_SPEED: f64 = 0.05;
 pub(crate) const DESCENT_SPEED: f64 = 0.01;
 /// Turn rate while travelling, rad/s.
 const TURN_RATE: f64 = 0.5;
+/// Tools starting lower than this above the highest point they travel to rise first, m:
+/// a strip fresh from the dispenser beside the patient would otherwise be carried
+/// straight through the limb.
+pub(crate) const TRANSIT_MARGIN: f64 = 0.05;
 /// Waypoint spacing of the straight parts.
 const SAMPLE: Duration = Duration::from_millis(10);
 
 /// How long a straight move from `a` to `b` takes at `speed` (and the turn rate).
-fn straight_time(a: &Pose, b: &Pose, speed: f64) -> f64 {
+pub(crate) fn straight_time(a: &Pose, b: &Pose, speed: f64) -> f64 {
     let d = (b.translation.vector - a.translation.vector).norm() / speed;
     let r = a.rotation.angle_to(&b.rotation) / TURN_RATE;
     d.max(r).max(SAMPLE.as_secs_f64())
@@ -24,7 +28,12 @@ fn straight_time(a: &Pose, b: &Pose, speed: f64) -> f64 {
 
 /// Straight from `from` to `to` over `seconds`, starting at `t0`; the first waypoint
 /// (at `from`) is left out so the segments join without a repeated time.
-fn segment(from: &Pose, to: &Pose, t0: Duration, seconds: f64) -> Result<Vec<Waypoint>, Failure> {
+pub(crate) fn segment(
+    from: &Pose,
+    to: &Pose,
+    t0: Duration,
+    seconds: f64,
+) -> Result<Vec<Waypoint>, Failure> {
     let samples = (seconds / SAMPLE.as_secs_f64()).ceil().max(1.0) as u32;
     let line = CartesianTrajectory::straight(*from, *to, SAMPLE * samples, SAMPLE)
         .map_err(|e| Failure::new("trajectory", e.to_string()))?;
@@ -43,7 +52,10 @@ fn segment(from: &Pose, to: &Pose, t0: Duration, seconds: f64) -> Result<Vec<Way
 ///
 /// Each arm travels from where its tool is (`from`) to `clearance` above the first pose of
 /// its work path along `up`, descends onto it, and follows the work path; all arms take
-/// the time the slowest needs for each part, so they arrive together.
+/// the time the slowest needs for each part, so they arrive together. When a tool starts
+/// below [`TRANSIT_MARGIN`] over the highest of those points above the start poses, all
+/// tools first rise straight up together by the same height (a strip between them keeps
+/// its length), so nothing is dragged across the skin on the way.
 pub(crate) fn approach_then(
     from: &[Pose],
     work: &[Vec<Waypoint>],
@@ -60,7 +72,24 @@ pub(crate) fn approach_then(
         .map(|w| w.first().map(|w| w.pose))
         .collect::<Option<_>>()
         .ok_or_else(|| Failure::new("trajectory", "an empty work path"))?;
-    let travel = from
+    let top = firsts
+        .iter()
+        .map(|f| lift(f).translation.z)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let rise = from
+        .iter()
+        .map(|a| top + TRANSIT_MARGIN - a.translation.z)
+        .fold(0.0, f64::max);
+    let raised: Vec<Pose> = from
+        .iter()
+        .map(|a| {
+            let mut q = *a;
+            q.translation.z += rise;
+            q
+        })
+        .collect();
+    let climb = rise / TRAVEL_SPEED;
+    let travel = raised
         .iter()
         .zip(&firsts)
         .map(|(a, f)| straight_time(a, &lift(f), TRAVEL_SPEED))
@@ -70,12 +99,16 @@ pub(crate) fn approach_then(
         .map(|f| straight_time(&lift(f), f, DESCENT_SPEED))
         .fold(0.0, f64::max);
     let mut out = Vec::new();
-    for ((a, f), w) in from.iter().zip(&firsts).zip(work) {
+    for (((a, r), f), w) in from.iter().zip(&raised).zip(&firsts).zip(work) {
         let mut path = vec![Waypoint {
             time: Duration::ZERO,
             pose: *a,
         }];
-        path.extend(segment(a, &lift(f), Duration::ZERO, travel)?);
+        if rise > 0.0 {
+            path.extend(segment(a, r, Duration::ZERO, climb)?);
+        }
+        let t0 = path.last().map(|w| w.time).unwrap_or_default();
+        path.extend(segment(r, &lift(f), t0, travel)?);
         let t1 = path.last().map(|w| w.time).unwrap_or_default();
         path.extend(segment(&lift(f), f, t1, descent)?);
         let t2 = path.last().map(|w| w.time).unwrap_or_default();
@@ -160,5 +193,51 @@ mod tests {
         assert!((at(p, travel) - Vec3::new(0.0, 0.0, 0.03)).norm() < 2e-3);
         assert!((at(q, travel) - Vec3::new(0.1, 0.0, 0.03)).norm() < 2e-3);
         assert!((q[q.len() - 2].pose.translation.vector - Vec3::new(0.1, 0.0, 0.0)).norm() < 1e-9);
+    }
+
+    #[test]
+    fn tools_starting_low_beside_the_work_rise_together_before_travelling() {
+        // A strip fresh from a dispenser: the gripper low by the roll, the hand above it.
+        let a = Pose::translation(0.4, -0.2, 0.2);
+        let b = Pose::translation(0.4, -0.2, 0.08);
+        let work = |y: f64| {
+            vec![Waypoint {
+                time: Duration::ZERO,
+                pose: Pose::translation(0.4, y, 0.12),
+            }]
+        };
+        let paths = approach_then(&[a, b], &[work(-0.01), work(0.01)], &Vec3::z(), 0.03).unwrap();
+        // Both rise by the same height until the lower is the margin above the highest
+        // point above the work (0.12 + 0.03), before moving sideways.
+        let rise = 0.15 + TRANSIT_MARGIN - 0.08;
+        let top = |p: &[Waypoint]| {
+            p.iter()
+                .position(|w| (w.pose.translation.y - p[0].pose.translation.y).abs() > 1e-9)
+                .map(|i| p[i - 1].pose.translation.vector)
+                .unwrap()
+        };
+        let (ra, rb) = (top(&paths[0]), top(&paths[1]));
+        assert!((ra.z - (0.2 + rise)).abs() < 1e-9, "{ra}");
+        assert!((rb.z - (0.08 + rise)).abs() < 1e-9, "{rb}");
+        for (p, q) in paths[0].iter().zip(&paths[1]) {
+            let d = (p.pose.translation.vector - q.pose.translation.vector).norm();
+            assert!(
+                d <= 0.12 + 1e-9,
+                "the strip between them is never stretched: {d}"
+            );
+        }
+        // Already high enough: no rise.
+        let high = [
+            Pose::translation(0.4, -0.2, 0.3),
+            Pose::translation(0.4, 0.2, 0.3),
+        ];
+        let paths = approach_then(&high, &[work(-0.01), work(0.01)], &Vec3::z(), 0.03).unwrap();
+        for w in &paths[0] {
+            assert!(
+                w.pose.translation.z <= 0.3 + 1e-9,
+                "{}",
+                w.pose.translation.z
+            );
+        }
     }
 }
