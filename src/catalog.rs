@@ -28,6 +28,9 @@ use serde::{Deserialize, Serialize};
 use sim_hal::{Scenario, Site};
 use thiserror::Error;
 
+/// Largest catalog file read, bytes: a catalog is a page of text.
+pub const MAX_CATALOG_BYTES: u64 = 4 << 20;
+
 /// Where the catalog is, from the working directory (the repository's root).
 pub const DEFAULT_PATH: &str = "trees/procedures.ron";
 
@@ -157,6 +160,10 @@ pub struct Procedure {
     pub scenario: PathBuf,
     /// The clinical parameters.
     pub parameters: Parameters,
+    /// Where the catalog sets `strips`, as `file:line:column` (for messages; empty for a
+    /// procedure not read from a file).
+    #[serde(skip)]
+    pub strips_at: String,
 }
 
 /// The catalog, loaded and checked.
@@ -172,17 +179,40 @@ impl Catalog {
     /// Read and check a catalog file.
     pub fn load(path: &Path) -> Result<Catalog, CatalogError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CatalogError {
+        let fail = |line, column, message: String| CatalogError {
             path: name.clone(),
-            line: 1,
-            column: 1,
-            message: format!("cannot read the procedure catalog: {e}"),
-        })?;
+            line,
+            column,
+            message,
+        };
+        let text = hal::text::read_text(path, "procedure catalog", MAX_CATALOG_BYTES)
+            .map_err(|e| fail(e.line, e.column, e.message))?;
         let mut catalog = Catalog::parse(&name, &text)?;
         let dir = path.parent().unwrap_or(Path::new(""));
         for p in &mut catalog.procedures {
             p.tree = dir.join(&p.tree);
             p.scenario = dir.join(&p.scenario);
+            // A catalog that lists a procedure nobody can run is caught when it is read,
+            // not when a clinician picks that procedure.
+            for (field, file) in [("tree", &p.tree), ("scenario", &p.scenario)] {
+                if !file.is_file() {
+                    let why = match std::fs::metadata(file) {
+                        Ok(_) => "is not a regular file",
+                        Err(_) => "does not exist",
+                    };
+                    let (line, column) = locate(&text, &p.id, field);
+                    return Err(CatalogError {
+                        path: name,
+                        line,
+                        column,
+                        message: format!(
+                            "procedure `{}`: its {field} file {} {why} (paths are relative to the catalog)",
+                            p.id,
+                            file.display()
+                        ),
+                    });
+                }
+            }
         }
         catalog.path = path.to_path_buf();
         Ok(catalog)
@@ -190,6 +220,14 @@ impl Catalog {
 
     /// Parse and check catalog text; `name` is used in messages.
     pub fn parse(name: &str, text: &str) -> Result<Catalog, CatalogError> {
+        if text.starts_with('\u{feff}') {
+            return Err(CatalogError {
+                path: name.to_string(),
+                line: 1,
+                column: 1,
+                message: "the file starts with a byte-order mark (U+FEFF); save the catalog as UTF-8 without one".into(),
+            });
+        }
         let file: CatalogFile = ron::from_str(text).map_err(|e| CatalogError {
             path: name.to_string(),
             line: e.span.start.line,
@@ -242,9 +280,14 @@ impl Catalog {
                 at(&p.id, field, format!("procedure `{}`: {message}", p.id))
             })?;
         }
+        let mut procedures = file.procedures;
+        for p in &mut procedures {
+            let (line, column) = locate(text, &p.id, "strips");
+            p.strips_at = format!("{name}:{line}:{column}");
+        }
         Ok(Catalog {
             path: PathBuf::from(name),
-            procedures: file.procedures,
+            procedures,
         })
     }
 
@@ -344,9 +387,11 @@ pub enum ApplyError {
     },
     /// The tree places a different number of strips than the catalog says.
     #[error(
-        "{tree}: the tree places {found} strip(s) (`strip_1` … nodes), the catalog says {expected}"
+        "{at}the catalog says {expected} strip(s), but the tree {tree} places {found} strip(s) (`strip_1` … nodes)"
     )]
     Strips {
+        /// Where the catalog says it (`file:line:column: `), or nothing.
+        at: String,
         /// The tree file.
         tree: String,
         /// Strips in the catalog.
@@ -373,6 +418,11 @@ impl Procedure {
             .count();
         if found != self.parameters.strips as usize {
             return Err(ApplyError::Strips {
+                at: if self.strips_at.is_empty() {
+                    String::new()
+                } else {
+                    format!("{}: ", self.strips_at)
+                },
                 tree: name,
                 expected: self.parameters.strips,
                 found,
@@ -411,6 +461,13 @@ impl Procedure {
     }
 }
 
+/// 1-based line and column just after `text`.
+fn locate_end(text: &str) -> (usize, usize) {
+    let line = text.matches('\n').count() + 1;
+    let column = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
 /// Where `field` of the procedure `id` is written: its `field:` after the id's first
 /// mention (or from the start), else the id, else 1:1.
 fn locate(text: &str, id: &str, field: &str) -> (usize, usize) {
@@ -423,10 +480,7 @@ fn locate(text: &str, id: &str, field: &str) -> (usize, usize) {
         .find(&format!("{field}:"))
         .map(|k| start + k)
         .unwrap_or(start);
-    let before = &text[..at];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
+    locate_end(&text[..at])
 }
 
 #[cfg(test)]
@@ -472,6 +526,34 @@ mod tests {
         let e = Catalog::parse("c.ron", &text).unwrap_err();
         assert!(e.message.contains("strip_length_mm must be 30–400"), "{e}");
         assert_eq!(e.line, 9, "{e}");
+    }
+
+    #[test]
+    fn a_catalog_naming_missing_files_is_refused_where_it_names_them() {
+        let d = tempfile::tempdir().unwrap();
+        let path = d.path().join("procedures.ron");
+        std::fs::write(&path, ONE).unwrap();
+        let e = Catalog::load(&path).unwrap_err();
+        assert_eq!((e.line, e.column), (7, 5), "{e}");
+        assert!(e.message.contains("its tree file"), "{e}");
+        assert!(
+            e.message.contains("procedures/leg.ron does not exist"),
+            "{e}"
+        );
+        std::fs::create_dir_all(d.path().join("procedures/leg.ron")).unwrap();
+        let e = Catalog::load(&path).unwrap_err();
+        assert!(e.message.contains("is not a regular file"), "{e}");
+        std::fs::remove_dir(d.path().join("procedures/leg.ron")).unwrap();
+        std::fs::write(d.path().join("procedures/leg.ron"), "").unwrap();
+        let e = Catalog::load(&path).unwrap_err();
+        assert_eq!((e.line, e.column), (8, 5), "{e}");
+        assert!(e.message.contains("its scenario file"), "{e}");
+    }
+
+    #[test]
+    fn a_procedure_knows_where_its_strips_are_set() {
+        let c = Catalog::parse("c.ron", ONE).unwrap();
+        assert_eq!(c.procedures[0].strips_at, "c.ron:9:37");
     }
 
     #[test]

@@ -4,9 +4,13 @@ use std::io::IsTerminal;
 use std::ops::Range;
 
 use bt_core::syntax::Sources;
+use bt_core::syntax::diagnostic::{MAX_SHOWN_LINE, window};
 use bt_core::syntax::source::SourceFile;
 use bt_core::{Diagnostic, Report, Severity};
-use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, SourceSpan};
+use miette::{
+    GraphicalReportHandler, GraphicalTheme, MietteError, MietteSpanContents, SourceCode,
+    SourceSpan, SpanContents,
+};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -23,7 +27,7 @@ pub enum TreeDiagnostic {
         message: String,
         /// The file, named `path:line:column` so the location reads as one link.
         #[source_code]
-        src: Option<NamedSource<String>>,
+        src: Option<Excerpt>,
         /// Where in the file.
         #[label]
         span: Option<SourceSpan>,
@@ -41,7 +45,7 @@ pub enum TreeDiagnostic {
         message: String,
         /// The file, named `path:line:column` so the location reads as one link.
         #[source_code]
-        src: Option<NamedSource<String>>,
+        src: Option<Excerpt>,
         /// Where in the file.
         #[label]
         span: Option<SourceSpan>,
@@ -60,10 +64,8 @@ impl TreeDiagnostic {
                 let r = clamp(&f.text, &d.span);
                 let (line, col) = f.line_col(r.start);
                 let name = format!("{}:{line}:{col}", f.path.display());
-                (
-                    Some(NamedSource::new(name, f.text.clone())),
-                    Some(SourceSpan::from(r)),
-                )
+                let (excerpt, span) = Excerpt::around(f, r, name);
+                (Some(excerpt), Some(SourceSpan::from(span)))
             }
             _ => (None, None),
         };
@@ -84,6 +86,116 @@ impl TreeDiagnostic {
                 help,
             },
         }
+    }
+}
+
+/// Lines of a span's start shown after it, and lines of a long span shown at most.
+const CONTEXT_LINES: usize = 1;
+const MAX_SPAN_LINES: usize = 8;
+
+/// The lines around a finding, as miette reads them: only what is shown is copied (a
+/// megabyte file with thousands of findings is not copied once per finding), a line longer
+/// than [`MAX_SHOWN_LINE`] is cut to a window around the span (miette cannot draw columns
+/// past 65,535, and a megabyte line helps nobody), and control characters become `�`
+/// (a binary file must not drive the terminal).
+#[derive(Debug)]
+pub struct Excerpt {
+    name: String,
+    text: String,
+    /// 0-based line of the file where `text` begins.
+    first_line: usize,
+}
+
+impl Excerpt {
+    /// The excerpt of `f` around byte range `r` (inside the text, on char boundaries) and
+    /// the range within the excerpt.
+    fn around(f: &SourceFile, r: Range<usize>, name: String) -> (Excerpt, Range<usize>) {
+        let (l0, c0) = f.line_col(r.start);
+        let l1 = f.line_col(r.end).0.min(l0 + MAX_SPAN_LINES);
+        let first = l0.saturating_sub(CONTEXT_LINES).max(1);
+        let last = (l1 + CONTEXT_LINES).min(f.line_count());
+        let long = (first..=last).any(|l| f.line_text(l).chars().nth(MAX_SHOWN_LINE).is_some());
+        let (text, span, first_line) = if long {
+            // The start's line alone, windowed around the span's start.
+            let line = f.line_text(l0);
+            let width = f
+                .text
+                .get(r.clone())
+                .map_or(1, |s| s.chars().take_while(|c| *c != '\n').count());
+            let (text, col, width) = window(line, c0, width);
+            let byte = |chars: usize| {
+                text.char_indices()
+                    .nth(chars)
+                    .map_or(text.len(), |(i, _)| i)
+            };
+            let a = byte(col - 1);
+            let b = if r.is_empty() {
+                a
+            } else {
+                byte(col - 1 + width)
+            };
+            (text, a..b, l0 - 1)
+        } else {
+            let a = f.line_start(first).unwrap_or(0);
+            let b = f
+                .line_start(last + 1)
+                .map_or(f.text.len(), |s| s.saturating_sub(1))
+                .max(a);
+            let text = f.text.get(a..b).unwrap_or("").to_string();
+            let span = (r.start - a).min(text.len())..(r.end.min(b) - a).min(text.len());
+            (text, span, first - 1)
+        };
+        let (text, span) = sanitize(&text, span);
+        (
+            Excerpt {
+                name,
+                text,
+                first_line,
+            },
+            span,
+        )
+    }
+}
+
+/// Control characters (other than tab and line ends) replaced by `�`, with the range
+/// moved to match.
+fn sanitize(text: &str, r: Range<usize>) -> (String, Range<usize>) {
+    let mut out = String::with_capacity(text.len());
+    let (mut a, mut b) = (None, None);
+    for (i, c) in text.char_indices() {
+        if i == r.start {
+            a = Some(out.len());
+        }
+        if i == r.end {
+            b = Some(out.len());
+        }
+        if c.is_control() && !matches!(c, '\t' | '\n' | '\r') {
+            out.push('\u{fffd}');
+        } else {
+            out.push(c);
+        }
+    }
+    let a = a.unwrap_or(out.len());
+    let b = b.unwrap_or(out.len()).max(a);
+    (out, a..b)
+}
+
+impl SourceCode for Excerpt {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        before: usize,
+        after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let inner = self.text.as_str().read_span(span, before, after)?;
+        Ok(Box::new(MietteSpanContents::new_named(
+            self.name.clone(),
+            inner.data(),
+            *inner.span(),
+            inner.line() + self.first_line,
+            inner.column(),
+            inner.line_count(),
+        )))
     }
 }
 
@@ -289,6 +401,34 @@ mod tests {
         let d = Diagnostic::error("io", FileId(7), 0..0, "cannot read");
         assert!(r.render(&d, &s).contains("cannot read"));
         assert_eq!(JsonDiagnostic::new(&d, &s).line, 1);
+    }
+
+    #[test]
+    fn a_finding_far_along_a_long_line_shows_a_window_of_it() {
+        // miette panics drawing columns past 65,535; the line is cut around the span.
+        let text = format!("[{}Nope]", " ".repeat(70_000));
+        let d = Diagnostic::error("unknown-node", FileId(0), 70_001..70_005, "unknown");
+        let out = Renderer::new(false).render(&d, &sources(&text));
+        assert!(out.contains("t.ron:1:70002"), "{out}");
+        assert!(out.contains("Nope]") && out.contains('…'), "{out}");
+        assert!(out.len() < 2_000, "{} bytes", out.len());
+        assert!(out.contains("────"), "the span is underlined: {out}");
+    }
+
+    #[test]
+    fn only_the_lines_around_a_finding_are_shown_and_control_characters_are_not_sent() {
+        let mut text: String = (1..=50).map(|i| format!("line {i}\n")).collect();
+        text.push_str("bad \u{1b}[31m here\n");
+        let at = text.find("here").unwrap();
+        let d = Diagnostic::error("syntax", FileId(0), at..at + 4, "m");
+        let out = Renderer::new(false).render(&d, &sources(&text));
+        assert!(out.contains("t.ron:51:"), "{out}");
+        assert!(
+            out.contains("50 │ line 50") && !out.contains("line 49"),
+            "{out}"
+        );
+        assert!(out.contains("51 │ bad \u{fffd}[31m here"), "{out}");
+        assert!(!out.contains('\u{1b}'), "{out}");
     }
 
     #[test]

@@ -12,6 +12,7 @@ pub mod clock;
 pub mod diagnostics;
 pub mod error;
 pub mod eval;
+pub mod execute;
 pub mod progress;
 pub mod record;
 mod registry;

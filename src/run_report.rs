@@ -46,6 +46,9 @@ pub struct StepRow {
     pub end_s: Option<f64>,
     /// What it achieved, in words (ERL, forces, coverage…).
     pub figures: Vec<String>,
+    /// Largest true skin force while it ran, N (simulated runs).
+    #[serde(default)]
+    pub peak_skin_force_n: Option<f64>,
 }
 
 /// A strip as it lies at the end.
@@ -192,6 +195,7 @@ impl RunReport {
                 start_s: s.started.map(secs),
                 end_s: s.ended.map(secs),
                 figures: figures(s, &num, &strips),
+                peak_skin_force_n: s.peak_skin_force,
             })
             .collect();
         let failures: Vec<FailureRow> = i.steps.failures().iter().map(row).collect();
@@ -275,8 +279,12 @@ impl RunReport {
                     s.name,
                     s.status
                 )?;
-                if !s.figures.is_empty() {
-                    write!(out, "  {}", s.figures.join(", "))?;
+                let mut figures = s.figures.clone();
+                if let Some(f) = s.peak_skin_force_n.filter(|f| *f > 0.0) {
+                    figures.push(format!("skin ≤ {f:.2} N"));
+                }
+                if !figures.is_empty() {
+                    write!(out, "  {}", figures.join(", "))?;
                 }
                 writeln!(out)?;
             }

@@ -52,6 +52,8 @@ pub struct Step {
     pub ended: Option<Duration>,
     /// How it ended.
     pub status: StepStatus,
+    /// Largest true skin force while it ran, N (simulated runs).
+    pub peak_skin_force: Option<f64>,
 }
 
 /// A failure that started at a node.
@@ -99,13 +101,18 @@ impl StepLog {
 /// Observes a tree's steps (see the module doc).
 pub struct StepTracker {
     log: StepLog,
-    live: Option<TelemetryHandle>,
+    telemetry: Option<TelemetryHandle>,
+    live: bool,
 }
 
 impl StepTracker {
-    /// A tracker of the steps among `nodes`; `live` prints progress to standard error,
-    /// reading peak forces from the telemetry.
-    pub fn new(nodes: &[NodeInfo], live: Option<TelemetryHandle>) -> (Self, StepLog) {
+    /// A tracker of the steps among `nodes`, reading each step's peak skin force from the
+    /// robot's `telemetry`; `live` prints progress to standard error.
+    pub fn new(
+        nodes: &[NodeInfo],
+        telemetry: Option<TelemetryHandle>,
+        live: bool,
+    ) -> (Self, StepLog) {
         let named_ancestor = |mut i: usize| {
             while let Some(p) = nodes[i].parent {
                 i = p.index();
@@ -125,6 +132,7 @@ impl StepTracker {
                         started: None,
                         ended: None,
                         status: StepStatus::NotReached,
+                        peak_skin_force: None,
                     });
                     Some(t.steps.len() - 1)
                 }
@@ -136,6 +144,7 @@ impl StepTracker {
         (
             StepTracker {
                 log: log.clone(),
+                telemetry,
                 live,
             },
             log,
@@ -175,6 +184,9 @@ impl Observer for StepTracker {
             let step = &mut g.steps[k];
             match t.to {
                 NodeStatus::Running if t.from == NodeStatus::Idle => {
+                    if let Some(tel) = &self.telemetry {
+                        tel.take_window_peak();
+                    }
                     step.started.get_or_insert(t.time);
                     step.status = StepStatus::Running;
                     format!(
@@ -185,6 +197,13 @@ impl Observer for StepTracker {
                     )
                 }
                 NodeStatus::Success | NodeStatus::Failure => {
+                    if let Some(tel) = &self.telemetry
+                        && tel.snapshot().knows_skin_force
+                    {
+                        let peak = tel.take_window_peak();
+                        let before = step.peak_skin_force.unwrap_or(0.0);
+                        step.peak_skin_force = Some(before.max(peak));
+                    }
                     step.ended = Some(t.time);
                     step.status = if t.to == NodeStatus::Success {
                         StepStatus::Success
@@ -209,7 +228,7 @@ impl Observer for StepTracker {
                     if all > 0 {
                         line.push_str(&format!(", strips placed {done}/{all}"));
                     }
-                    if let Some(tel) = &self.live {
+                    if let Some(tel) = self.telemetry.as_ref().filter(|_| self.live) {
                         let s = tel.snapshot();
                         if s.knows_skin_force {
                             line.push_str(&format!(
@@ -224,7 +243,7 @@ impl Observer for StepTracker {
                 _ => return,
             }
         };
-        if self.live.is_some() {
+        if self.live {
             self.say(&line);
         }
     }
@@ -256,7 +275,7 @@ mod tests {
     #[test]
     fn top_level_named_nodes_are_steps_with_their_times_and_ends() {
         let mut tree = bt_core::load_str(&registry(), "t.ron", TREE).unwrap().tree;
-        let (tracker, log) = StepTracker::new(tree.nodes(), None);
+        let (tracker, log) = StepTracker::new(tree.nodes(), None, false);
         tree.add_observer(Box::new(tracker));
         let mut robot = crate::SimRobot::new(sim_hal::Scenario::new(sim_hal::Site::LowerLeg, 0))
             .unwrap()

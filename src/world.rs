@@ -39,6 +39,18 @@ pub struct Telemetry {
     pub peak_skin_force: f64,
     /// Backend time of that peak.
     pub peak_skin_force_at: Duration,
+    /// Largest true skin force since [`TelemetryHandle::take_window_peak`] last read it, N.
+    pub window_peak_skin_force: f64,
+    /// Consecutive control steps, up to now, in which the true skin force was above the
+    /// envelope's force limit of the time.
+    pub breach_run: u64,
+    /// The longest such run, control steps (the envelope stops the arms within the step
+    /// in which its sensors see a breach: one step is the most a working envelope allows).
+    pub longest_breach_steps: u64,
+    /// Runs of two or more steps above the limit: breaches the envelope let last.
+    pub breaches: u64,
+    /// Injected faults that have struck (simulator), in order.
+    pub faults: Vec<sim_hal::faults::FaultEvent>,
     /// Largest force magnitude the F/T sensor reported (with its noise), N.
     pub peak_ft_force: f64,
     /// Everything the safety envelope did, in order.
@@ -186,6 +198,12 @@ impl TelemetryHandle {
             .unwrap_or_default()
     }
 
+    /// The largest true skin force since the last call (or the start), N, and start a new
+    /// window: a step's own peak, for reports per step.
+    pub fn take_window_peak(&self) -> f64 {
+        std::mem::take(&mut self.lock().window_peak_skin_force)
+    }
+
     /// The skin, when the backend knows it (the simulator does).
     pub fn skin(&self) -> Option<&Skin> {
         self.0.skin.get()
@@ -226,11 +244,19 @@ pub trait Backend: Hal + 'static {
     fn truth(&self, _truth: &mut Truth, _scene: bool) -> bool {
         false
     }
+    /// Injected faults that have struck so far (a simulator's; a real robot has none).
+    fn fault_log(&self) -> &[sim_hal::faults::FaultEvent] {
+        &[]
+    }
 }
 
 impl Backend for Sim {
     fn true_skin_force(&self) -> Option<f64> {
         Some(self.peak_skin_force())
+    }
+
+    fn fault_log(&self) -> &[sim_hal::faults::FaultEvent] {
+        Sim::fault_log(self)
     }
 
     fn skin(&self) -> Option<Skin> {
@@ -362,14 +388,28 @@ impl<H: Backend> Watched<H> {
         let events = self.safe.events();
         let mut t = self.telemetry.lock();
         t.knows_skin_force = skin.is_some();
-        if let Some(skin) = skin
-            && skin > t.peak_skin_force
-        {
-            t.peak_skin_force = skin;
-            t.peak_skin_force_at = now;
+        if let Some(skin) = skin {
+            if skin > t.peak_skin_force {
+                t.peak_skin_force = skin;
+                t.peak_skin_force_at = now;
+            }
+            t.window_peak_skin_force = t.window_peak_skin_force.max(skin);
+            if skin > self.safe.config().force_limit {
+                t.breach_run += 1;
+                t.longest_breach_steps = t.longest_breach_steps.max(t.breach_run);
+                if t.breach_run == 2 {
+                    t.breaches += 1;
+                }
+            } else {
+                t.breach_run = 0;
+            }
         }
         if ft.is_finite() {
             t.peak_ft_force = t.peak_ft_force.max(ft);
+        }
+        let struck = self.safe.inner().fault_log();
+        if struck.len() != t.faults.len() {
+            t.faults = struck.to_vec();
         }
         t.safety_events
             .extend_from_slice(&events[self.seen_events.min(events.len())..]);

@@ -9,6 +9,7 @@ use bt_core::Status;
 use bt_core::syntax::FsProvider;
 use common::{all, code, redress, stdout};
 use redress::catalog::Catalog;
+use redress::execute::run_procedure;
 use redress::record::read::read;
 use redress::runner::{self, Finish, Settings};
 use redress::{SimRobot, registry};
@@ -21,55 +22,50 @@ fn catalog() -> Catalog {
 fn procedure_succeeds(id: &str, seed: u64) {
     let c = catalog();
     let p = c.find(id).expect("in the catalog");
-    let mut tree = bt_core::load(&registry(), &FsProvider, &p.tree, None)
-        .expect("the procedure's tree loads")
-        .tree;
-    p.apply_to_tree(&mut tree)
-        .expect("the parameters fit the tree");
-    let sim = SimRobot::new(p.world(Some(seed)).expect("its world loads")).expect("builds");
-    let telemetry = sim.telemetry();
-    let region = sim.anatomy().region;
-    let mut robot = sim.into_robot();
+    let world = p.world(Some(seed)).expect("its world loads");
     let settings = Settings {
         max_time: std::time::Duration::from_secs(900),
         ..Settings::default()
     };
-    let o = runner::run(&mut tree, &mut robot, &settings);
-    let why = tree
-        .failure()
-        .map(|f| format!("{}: {}", f.path, f.reason))
+    let (ran, truth) = run_procedure(p, world, None, settings).expect("runs");
+    let why = ran
+        .report
+        .failure
+        .as_ref()
+        .map(|f| format!("{}: [{}] {}", f.path, f.code, f.message))
         .unwrap_or_default();
     assert_eq!(
-        o.finish,
+        ran.outcome.finish,
         Finish::Done(Status::Success),
         "{id} seed {seed}: {why}"
     );
-    let t = telemetry.snapshot();
+    let t = &ran.telemetry;
     assert!(
         t.safety_fault.is_none(),
         "{id} seed {seed}: {:?}",
         t.safety_fault
     );
     assert!(
-        t.peak_skin_force < region.max_force(),
+        t.peak_skin_force < truth.region_limit,
         "{id} seed {seed}: {:.2} N on the skin",
         t.peak_skin_force
     );
-    let inspector = robot.tape_inspector().expect("simulated");
-    let old = inspector.dressing().unwrap().expect("an old dressing");
+    // Every step ran and succeeded, the skin felt each one (or not at all: the discard).
+    for s in ran.report.steps.iter().filter(|s| s.name != "abort") {
+        assert_eq!(s.status, "success", "{id} seed {seed}: {s:?}");
+        assert!(s.peak_skin_force_n.is_some(), "{id} seed {seed}: {s:?}");
+    }
+    let old = truth.dressing.expect("an old dressing");
     assert!(
         old.detached >= old.length - 1e-3 && old.gauze_removed,
         "{id} seed {seed}: the old dressing is off: {old:?}"
     );
-    let pad = inspector
-        .gauze()
-        .unwrap()
-        .expect("the new pad lies on the skin");
+    let pad = truth.gauze.expect("the new pad lies on the skin");
     assert!(
         pad.offset < 0.005 && pad.flat > 0.9,
         "{id} seed {seed}: {pad:?}"
     );
-    let strips = inspector.inspect().unwrap();
+    let strips = &truth.strips;
     assert_eq!(
         strips.len(),
         p.parameters.strips as usize,

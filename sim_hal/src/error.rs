@@ -20,7 +20,7 @@ pub enum SimError {
     /// A mesh file that cannot be read or is not a valid surface.
     #[error("{path}: {message}")]
     Mesh {
-        /// File.
+        /// File, as `file:line:column` where a text mesh locates the problem.
         path: String,
         /// What is wrong.
         message: String,

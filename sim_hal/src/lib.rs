@@ -11,11 +11,12 @@ pub mod clock;
 pub mod contact;
 pub mod devices;
 pub mod error;
+pub mod faults;
 pub mod scenario;
 mod sim;
 pub mod tape;
 
 pub use anatomy::{Anatomy, Resolution, Site, TapeRoll};
 pub use error::SimError;
-pub use scenario::{Dispenser, Fault, Gauze, GauzePad, Noise, Scenario, TapeStrip};
+pub use scenario::{Dispenser, Fault, FaultArm, Gauze, GauzePad, Noise, Scenario, TapeStrip};
 pub use sim::{FINGERTIP_RADIUS, PERIOD, Sim, ready_pose};

@@ -27,6 +27,7 @@ use crate::devices::hand::{Grip, SimHand};
 use crate::devices::inspector::SimInspector;
 use crate::devices::scanner::SimScanner;
 use crate::error::SimError;
+use crate::faults::{self, FaultEvent};
 use crate::scenario::{Fault, Scenario};
 use crate::tape::feed::{GRIPPER, HAND};
 use crate::tape::{
@@ -91,6 +92,13 @@ pub struct Sim {
     /// Per tool (fingertip, gripper) and surface (skin, roll): where the tool was at its
     /// last closest-point query and its signed distance then (see [`Sim::touch`]).
     clearance: [[Option<(Vec3, f64)>; 2]; 2],
+    /// Every injected fault's first effect (`faults.rs`).
+    fault_log: Vec<FaultEvent>,
+    /// Grasps of tape the hand has taken, and when an injected slip takes the latest out.
+    hand_grasps: u32,
+    slip_at: Option<(Duration, usize)>,
+    /// Whether an injected tear has parted the old dressing.
+    torn: bool,
 }
 
 impl Sim {
@@ -254,6 +262,10 @@ impl Sim {
             hand_on_roll: false,
             gripper_on_roll: false,
             clearance: [[None; 2]; 2],
+            fault_log: Vec::new(),
+            hand_grasps: 0,
+            slip_at: None,
+            torn: false,
             anatomy,
             scenario,
         };
@@ -555,6 +567,8 @@ impl Sim {
     fn step_tape(&mut self) {
         self.take_cut_strip();
         self.drop_gauze();
+        self.slip_if_due();
+        let held_before = self.hand.holds_flap();
         let grips = self.grips();
         let held = [
             self.hand.holds_strip().then_some(grips[0]),
@@ -628,10 +642,57 @@ impl Sim {
         let (flap, flap_stiffness) = self.peel_dressing();
         // The roll's tape pulls whichever of the hand and the gripper hold it.
         let (feed, feed_stiffness) = self.feed_roll();
+        if !held_before && self.hand.holds_flap() {
+            self.grasped();
+        }
         self.hand_arm.tape_force = pulls[0] + flap + feed[0];
         self.gripper_arm.tape_force = pulls[1] + feed[1];
         self.hand_arm.tape_stiffness = stiff[0] + flap_stiffness + feed_stiffness[0];
         self.gripper_arm.tape_stiffness = stiff[1] + feed_stiffness[1];
+    }
+
+    /// The hand took hold of tape (a dressing's flap or the roll's): an injected slip of
+    /// this grasp is set to come.
+    fn grasped(&mut self) {
+        self.hand_grasps += 1;
+        let now = self.clock.now();
+        for (i, f) in self.scenario.faults.iter().enumerate() {
+            if let Fault::GraspSlip { grasp, after_s } = *f
+                && grasp == self.hand_grasps
+            {
+                self.slip_at = Some((now + Duration::from_secs_f64(after_s), i));
+            }
+        }
+    }
+
+    /// An injected slip whose time has come: the tape comes out of the pinch.
+    fn slip_if_due(&mut self) {
+        let now = self.clock.now();
+        let Some((at, fault)) = self.slip_at.filter(|(at, _)| now >= *at) else {
+            return;
+        };
+        self.slip_at = None;
+        if self.hand.holds_flap() {
+            self.hand.grip = Grip::Empty;
+            if let Some(c) = &mut self.cutter {
+                c.feed.release(HAND);
+            }
+            self.log_fault(fault, at.as_secs_f64());
+        }
+    }
+
+    /// The first effect of fault `fault`, at `time` s.
+    fn log_fault(&mut self, fault: usize, time: f64) {
+        if self.fault_log.iter().any(|e| e.fault == fault) {
+            return;
+        }
+        let name = self.scenario.faults.get(fault).map_or("?", |f| f.name());
+        self.fault_log.push(FaultEvent { time, fault, name });
+    }
+
+    /// Every injected fault's first effect so far, in order.
+    pub fn fault_log(&self) -> &[FaultEvent] {
+        &self.fault_log
     }
 
     /// The gripper opening lets the gauze pad go where its pads are (`tape/gauze.rs`).
@@ -718,7 +779,12 @@ impl Sim {
         if !self.hand.holds_flap() && dressing.held() {
             dressing.release();
         }
-        if self.hand.just_closed && self.hand.grip == Grip::Empty && dressing.grasp(edge, &pinch) {
+        // A torn dressing's flap came away: what is left has no lifted end to pinch.
+        if !self.torn
+            && self.hand.just_closed
+            && self.hand.grip == Grip::Empty
+            && dressing.grasp(edge, &pinch)
+        {
             self.hand.grip = Grip::Flap;
         }
     }
@@ -742,26 +808,56 @@ impl Sim {
             self.hand.grip = Grip::Empty;
             return zero;
         }
+        let tear = self
+            .scenario
+            .faults
+            .iter()
+            .enumerate()
+            .find_map(|(i, f)| match *f {
+                Fault::TapeTear { at_mm } => Some((i, at_mm * 1e-3)),
+                _ => None,
+            });
+        if let Some((fault, at)) = tear
+            && !self.torn
+            && edge.lifted() >= at
+        {
+            // Torn across at the front: the flap in the hand holds nothing that is stuck.
+            dressing.release();
+            self.hand.grip = Grip::Empty;
+            self.torn = true;
+            let now = self.clock.now().as_secs_f64();
+            self.log_fault(fault, now);
+            return zero;
+        }
         (dressing.force(), dressing.stiffness())
     }
 
-    fn fault_active(&self, now: f64) -> (bool, f64) {
-        let mut dropout = false;
-        let mut spike = 0.0;
-        for f in &self.scenario.faults {
-            match *f {
-                Fault::FtDropout { from_s, until_s } if (from_s..until_s).contains(&now) => {
-                    dropout = true
-                }
-                Fault::FtSpike {
-                    from_s,
-                    until_s,
-                    force_n,
-                } if (from_s..until_s).contains(&now) => spike += force_n,
-                _ => {}
+    /// Set the window faults' effects on the devices at time `t`; returns the F/T
+    /// sensor's (dropout, extra force along −z).
+    fn apply_faults(&mut self, t: f64) -> (bool, f64) {
+        if self.scenario.faults.is_empty() {
+            return (false, 0.0);
+        }
+        let (fx, acting) = faults::effects(&self.scenario.faults, t);
+        for i in acting {
+            self.log_fault(i, t);
+        }
+        for cam in [&mut self.wrist, &mut self.scene] {
+            cam.blind = fx.no_tape;
+            cam.shift = Vec3::x() * fx.mask_shift;
+        }
+        self.scanner.hole = fx.scan_hole.map(|r| (self.anatomy.wound, r));
+        self.scanner.nan = fx.scan_nan;
+        for (arm, (down, locked)) in [&mut self.hand_arm, &mut self.gripper_arm]
+            .into_iter()
+            .zip(fx.down.into_iter().zip(fx.ik_locked))
+        {
+            arm.ik_locked = locked;
+            if let Some(why) = down {
+                arm.break_down(why.to_string());
             }
         }
-        (dropout, spike)
+        (fx.dropout, fx.push)
     }
 
     /// A tool sphere's contact with the skin or the dispenser's roll, whichever it presses
@@ -827,7 +923,7 @@ impl Sim {
             force: Vec3::from_fn(|_, _| self.force_noise.sample(&mut self.rng)),
             torque: Vec3::from_fn(|_, _| self.torque_noise.sample(&mut self.rng)),
         };
-        let (dropout, spike) = self.fault_active(now.as_secs_f64());
+        let (dropout, spike) = self.apply_faults(now.as_secs_f64());
         let sensor = hand_tool * along_z(-SENSOR_BEHIND_TIP);
         if !dropout {
             let point = self.hand_contact.map(|c| c.point).unwrap_or(tip);
@@ -876,25 +972,50 @@ fn dispenser_roll(
         path: format!("dispenser roll {:?}", d.roll),
         message: e.to_string(),
     })?;
-    let gap = mesh
-        .vertices()
-        .iter()
-        .map(|v| (v - anatomy.mesh.closest(v).point).norm())
-        .fold(f64::INFINITY, f64::min);
-    if gap < DISPENSER_CLEARANCE {
+    if let Some(message) = too_close(d, &mesh, anatomy) {
         return Err(SimError::Scenario {
             path: "scenario".into(),
             line: 1,
             column: 1,
-            message: format!(
-                "dispenser.at_mm {:?}: the roll would stand {:.0} mm from the skin; it needs {:.0} mm",
-                d.at_mm,
-                gap * 1e3,
-                DISPENSER_CLEARANCE * 1e3
-            ),
+            message,
         });
     }
     Ok((*d, arc, mesh))
+}
+
+/// Why the dispenser `d` cannot stand where it is beside this patient, if it cannot: for
+/// checking a scenario file where the dispenser is written.
+pub(crate) fn dispenser_too_close(
+    d: &crate::scenario::Dispenser,
+    anatomy: &Anatomy,
+    res: crate::anatomy::Resolution,
+) -> Option<String> {
+    let at = anatomy.wound + Vec3::new(d.at_mm.0, d.at_mm.1, 0.0) * 1e-3;
+    match d.roll.mesh(at, res) {
+        Ok(mesh) => too_close(d, &mesh, anatomy),
+        Err(e) => Some(format!("the dispenser's roll cannot be built: {e}")),
+    }
+}
+
+/// The roll's gap to the skin when it is under [`DISPENSER_CLEARANCE`], in words.
+fn too_close(
+    d: &crate::scenario::Dispenser,
+    roll: &SurfaceMesh,
+    anatomy: &Anatomy,
+) -> Option<String> {
+    let gap = roll
+        .vertices()
+        .iter()
+        .map(|v| (v - anatomy.mesh.closest(v).point).norm())
+        .fold(f64::INFINITY, f64::min);
+    (gap < DISPENSER_CLEARANCE).then(|| {
+        format!(
+            "dispenser.at_mm {:?}: the roll would stand {:.0} mm from the skin; it needs {:.0} mm",
+            d.at_mm,
+            gap * 1e3,
+            DISPENSER_CLEARANCE * 1e3
+        )
+    })
 }
 
 /// One mesh of two, for the cameras.

@@ -106,15 +106,18 @@ fn a_dispenser_is_checked_where_it_is_written() {
         e.to_string().contains("leave out `roll` or `dispenser`"),
         "{e}"
     );
-    // On the patient: refused when the world is built, with how close it would stand.
-    let on = Scenario::parse(
+    // On the patient: refused where it is written, with how close it would stand.
+    let e = Scenario::parse(
         "w.ron",
         &WORLD.replace("at_mm: (0.0, -200.0)", "at_mm: (0.0, -30.0)"),
     )
-    .unwrap();
-    let e = Sim::new(on).err().expect("a roll on the leg is refused");
+    .unwrap_err();
+    let SimError::Scenario { line, message, .. } = &e else {
+        panic!("{e}")
+    };
+    assert_eq!(*line, 5, "{message}");
     assert!(
-        e.to_string().contains("from the skin; it needs 10 mm"),
-        "{e}"
+        message.contains("from the skin; it needs 10 mm"),
+        "{message}"
     );
 }

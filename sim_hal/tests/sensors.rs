@@ -97,7 +97,10 @@ fn mesh_files_load_and_bad_ones_are_rejected_with_the_file_name() {
     let nan = dir.join("nan.obj");
     std::fs::write(&nan, "v 0 0 0\nv nan 0 0\nv 1 1 0\nf 1 2 3\n").unwrap();
     let e = sim_hal::anatomy::load_mesh(&nan).unwrap_err().to_string();
-    assert!(e.contains("nan.obj") && e.contains("non-finite"), "{e}");
+    assert!(
+        e.contains("nan.obj:2:3") && e.contains("not a finite number"),
+        "{e}"
+    );
     let degenerate = dir.join("flat.obj");
     std::fs::write(&degenerate, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n").unwrap();
     assert!(

@@ -32,6 +32,13 @@ enum Evaluation {
     /// Tape initial detachment, the paper's Table I: effective removal length and force
     /// (mean ± std) per scenario and policy, and ERL after each attempt.
     Tid(super::eval_tid::TidArgs),
+    /// Faults × procedures: every injected fault in every catalog procedure, judged
+    /// recovered, safe abort, or unsafe. Exits with 1 unless every cell is recovered or a
+    /// safe abort.
+    Faults(super::eval_faults::FaultsArgs),
+    /// Every procedure in randomized worlds: success rate, failure reasons and peak skin
+    /// force per phase. Exits with 1 when a trial could not run at all.
+    Stress(super::eval_stress::StressArgs),
 }
 
 /// Arguments of `redress eval placement`.
@@ -95,6 +102,8 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     match &args.command {
         Evaluation::Placement(a) => placement(a, io),
         Evaluation::Tid(a) => super::eval_tid::tid(a, io),
+        Evaluation::Faults(a) => super::eval_faults::faults(a, io),
+        Evaluation::Stress(a) => super::eval_stress::stress(a, io),
     }
 }
 

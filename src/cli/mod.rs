@@ -2,6 +2,8 @@
 
 mod demos;
 mod eval;
+mod eval_faults;
+mod eval_stress;
 mod eval_tid;
 mod graph;
 mod inspect;

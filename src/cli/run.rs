@@ -10,11 +10,9 @@ use sim_hal::{Scenario, Site};
 
 use super::{Exit, Io, load_tree_and_files};
 use crate::catalog::{self, Catalog, Procedure};
-use crate::progress::Progress;
+use crate::execute::{Run, execute};
 use crate::record::{Recorder, RunMeta, default_path};
-use crate::run_report::{Inputs, RunReport};
 use crate::runner::{self, Finish, Settings};
-use crate::steps::StepTracker;
 use crate::world::Watched;
 use crate::{CliError, Robot, SimRobot, TelemetryHandle};
 use hal::drivers::config::{Backend, HalConfig};
@@ -268,7 +266,7 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         return Ok(Exit::Invalid);
     }
     let id = procedure.map(|p| p.id.clone());
-    let mut recorder = if args.no_record {
+    let recorder = if args.no_record {
         None
     } else {
         let path = args
@@ -287,45 +285,31 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
             seed,
         };
         let r = Recorder::create(&path, &meta, tree.nodes(), &mut robot, &telemetry)?;
-        tree.add_observer(r.observer());
         Some((r, path))
     };
-    let live = (!args.quiet).then(|| telemetry.clone());
-    let (tracker, steps) = StepTracker::new(tree.nodes(), live);
-    tree.add_observer(Box::new(tracker));
-    if !args.quiet {
-        tree.add_observer(Box::new(Progress::stderr(tree.nodes())));
-    }
-    let settings = Settings {
-        tick: args.tick,
-        max_time: args.max_time,
-        realtime: args.realtime,
+    let (recorder, path) = match recorder {
+        Some((r, p)) => (Some(r), Some(p)),
+        None => (None, None),
     };
     runner::catch_interrupts().map_err(CliError::Usage)?;
-    let outcome = match recorder.as_mut() {
-        Some((r, _)) => runner::run_with(&mut tree, &mut robot, &settings, &mut |robot, now| {
-            r.after_tick(robot, now)
-        }),
-        None => runner::run(&mut tree, &mut robot, &settings),
-    };
-    // The strips as they lie at the end, failed run or not.
-    let strips = robot
-        .tape_inspector()
-        .and_then(|t| t.inspect())
-        .unwrap_or_default();
-    let record = telemetry.snapshot();
-    let report = RunReport::new(Inputs {
-        tree: &tree,
-        outcome: &outcome,
-        world: &words,
-        procedure: id.as_deref(),
-        telemetry: &record,
-        steps: &steps,
-        strips: &strips,
-    });
-    report.render(io.out, Some(outcome.wall))?;
-    if let Some((r, path)) = recorder {
-        let bytes = r.finish(&serde_json::to_value(&report)?)?;
+    let ran = execute(
+        &mut tree,
+        &mut robot,
+        &telemetry,
+        Run {
+            world: &words,
+            procedure: id.as_deref(),
+            live: !args.quiet,
+            recorder,
+            settings: Settings {
+                tick: args.tick,
+                max_time: args.max_time,
+                realtime: args.realtime,
+            },
+        },
+    )?;
+    ran.report.render(io.out, Some(ran.outcome.wall))?;
+    if let (Some(bytes), Some(path)) = (ran.recorded, path) {
         writeln!(
             io.out,
             "recording: {} ({:.1} MB; `redress inspect {}`)",
@@ -334,7 +318,11 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
             path.display()
         )?;
     }
-    Ok(exit(&outcome.finish, outcome.interrupted, &record))
+    Ok(exit(
+        &ran.outcome.finish,
+        ran.outcome.interrupted,
+        &ran.telemetry,
+    ))
 }
 
 /// The exit code: 0 only for a tree that succeeded with no safety fault left.

@@ -6,10 +6,12 @@
 //! chart ([`plot`]). [`trial`] is the adapter to the simulated placement itself.
 
 pub mod csv;
+pub mod faults;
 pub mod plot;
 pub mod run;
 pub mod site;
 pub mod stats;
+pub mod stress;
 pub mod summary;
 pub mod table;
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! From file models to a runnable [`Tree`]: expansion of subtrees, scopes, port binding,
 //! type inference of blackboard keys, and every semantic check.
 
+use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 use std::time::Duration;
@@ -10,7 +11,7 @@ use super::diagnostic::Diagnostic;
 use super::model::{ControlKind, DecoratorKind, NodeSpec, SpecKind, TreeDecl};
 use super::palette::BUILTIN_SYNTAX;
 use super::source::{FileId, Sources};
-use super::suggest::{closest, did_you_mean};
+use super::suggest::{closest, did_you_mean_within};
 use crate::blackboard::{Blackboard, SlotId};
 use crate::duration::{format_duration, parse_duration};
 use crate::leaf::Leaf;
@@ -76,6 +77,8 @@ pub(crate) struct Compiler<'a, W> {
     stack: Vec<&'a str>,
     instances: HashMap<&'a str, u32>,
     overflow: bool,
+    /// Name comparisons left for suggestions, shared by every tree of the load.
+    budget: &'a Cell<usize>,
 }
 
 /// `"{key}"` → `Some(Ok(key))`; a malformed reference → `Some(Err(..))`; anything else → `None`.
@@ -153,8 +156,10 @@ impl<'a, W> Compiler<'a, W> {
         registry: &'a Registry<W>,
         trees: &'a HashMap<&'a str, &'a TreeDecl>,
         sources: &'a Sources,
+        budget: &'a Cell<usize>,
     ) -> Self {
         Compiler {
+            budget,
             registry,
             trees,
             sources,
@@ -610,14 +615,17 @@ impl<'a, W> Compiler<'a, W> {
         };
         self.uses[slot.0 as usize].reads.push((file, key.1.clone()));
         let mut values = Vec::new();
+        // Cases are strings, integers or bools, each equal only to its own kind: a set of
+        // them finds a repeated case without comparing every pair.
+        let mut seen: HashSet<(u8, &str, i64)> = HashSet::new();
         for (case, _) in cases {
-            let v = match &case.kind {
-                AstKind::Str(s) => Value::Str(s.as_str().into()),
-                AstKind::Int(i) => Value::Int(*i),
-                AstKind::Bool(b) => Value::Bool(*b),
+            let (v, k) = match &case.kind {
+                AstKind::Str(s) => (Value::Str(s.as_str().into()), (0, s.as_str(), 0)),
+                AstKind::Int(i) => (Value::Int(*i), (1, "", *i)),
+                AstKind::Bool(b) => (Value::Bool(*b), (2, "", i64::from(*b))),
                 _ => continue,
             };
-            if values.iter().any(|x: &Value| x.loosely_equals(&v)) {
+            if !seen.insert(k) {
                 self.error(
                     "duplicate",
                     file,
@@ -674,7 +682,7 @@ impl<'a, W> Compiler<'a, W> {
                     type_name.name
                 ))
             } else {
-                did_you_mean(&type_name.name, registry.names())
+                did_you_mean_within(&type_name.name, registry.names(), self.budget)
             };
             self.error_help(
                 "unknown-node",
@@ -820,7 +828,7 @@ impl<'a, W> Compiler<'a, W> {
         let file = at.decl.file;
         let trees = self.trees;
         let Some((&sub_name, &sub)) = trees.get_key_value(tree.name.as_str()) else {
-            let help = did_you_mean(&tree.name, trees.keys().copied());
+            let help = did_you_mean_within(&tree.name, trees.keys().copied(), self.budget);
             self.error_help(
                 "unknown-tree",
                 file,
@@ -884,7 +892,7 @@ impl<'a, W> Compiler<'a, W> {
         let used: HashSet<&str> = inner.keys.keys().map(String::as_str).collect();
         for (key, ast) in remap {
             if !used.contains(key.name.as_str()) {
-                let help = did_you_mean(&key.name, used.iter().copied());
+                let help = did_you_mean_within(&key.name, used.iter().copied(), self.budget);
                 self.error_help(
                     "unknown-remap",
                     file,

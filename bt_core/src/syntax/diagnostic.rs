@@ -97,12 +97,12 @@ impl Diagnostic {
             self.code,
             self.message
         );
-        let text = f.line_text(line);
         let width = f
             .text
             .get(self.span.clone())
             .map(|s| s.chars().take_while(|c| *c != '\n').count())
             .unwrap_or(1);
+        let (text, col, width) = window(f.line_text(line), col, width);
         let _ = writeln!(out, "{line:>5} | {text}");
         let _ = writeln!(
             out,
@@ -114,5 +114,60 @@ impl Diagnostic {
             let _ = writeln!(out, "      = help: {h}");
         }
         out
+    }
+}
+
+/// Longest source line shown whole; a longer one is cut to a window around the column.
+pub const MAX_SHOWN_LINE: usize = 200;
+
+/// A line of at most about [`MAX_SHOWN_LINE`] characters around 1-based column `col`, with
+/// `…` where it was cut, and the column and caret width within it: a finding on a
+/// megabyte-long line shows the part that matters, not the megabyte.
+pub fn window(line: &str, col: usize, width: usize) -> (String, usize, usize) {
+    let n = line.chars().count();
+    if n <= MAX_SHOWN_LINE {
+        return (line.to_string(), col.max(1), width);
+    }
+    let at = col.saturating_sub(1).min(n);
+    let from = at.saturating_sub(MAX_SHOWN_LINE / 4);
+    let to = (from + MAX_SHOWN_LINE).min(n);
+    let mut text: String = if from > 0 {
+        "…".into()
+    } else {
+        String::new()
+    };
+    text.extend(line.chars().skip(from).take(to - from));
+    if to < n {
+        text.push('…');
+    }
+    let col = at - from + 1 + usize::from(from > 0);
+    (text, col, width.min(to.saturating_sub(at)).max(1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_lines_are_cut_to_a_window_around_the_column() {
+        assert_eq!(window("abc", 2, 1), ("abc".to_string(), 2, 1));
+        let line = "x".repeat(100_000) + "ERR" + &"y".repeat(100_000);
+        let (text, col, width) = window(&line, 100_001, 3);
+        assert!(text.chars().count() <= MAX_SHOWN_LINE + 2, "{}", text.len());
+        assert!(text.starts_with('…') && text.ends_with('…'));
+        assert_eq!(
+            text.chars().skip(col - 1).take(width).collect::<String>(),
+            "ERR"
+        );
+        let (text, col, _) = window(&line, 1, 1);
+        assert!(!text.starts_with('…') && text.ends_with('…'));
+        assert_eq!(col, 1);
+        let (text, col, width) = window(&line, 500_000, 7);
+        assert!(text.starts_with('…'));
+        assert_eq!(
+            (col, width),
+            (text.chars().count() + 1, 1),
+            "past the end of the line: just after it"
+        );
     }
 }

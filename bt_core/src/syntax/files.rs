@@ -185,7 +185,29 @@ fn read_one(
         ));
         return;
     }
-    let ast = match parse(&set.sources.get(id).text) {
+    let text = &set.sources.get(id).text;
+    if text.starts_with('\u{feff}') {
+        set.diags.push(
+            Diagnostic::error(
+                "encoding",
+                id,
+                0..3,
+                "the file starts with a byte-order mark (U+FEFF); tree files are UTF-8 without one",
+            )
+            .with_help("save the file as UTF-8 without BOM"),
+        );
+        return;
+    }
+    if text.trim().is_empty() {
+        set.diags.push(Diagnostic::error(
+            "syntax",
+            id,
+            0..0,
+            "the file is empty; expected `TreeFile(main: \"..\", trees: {..})`",
+        ));
+        return;
+    }
+    let ast = match parse(text) {
         Ok(a) => a,
         Err(e) => {
             set.diags

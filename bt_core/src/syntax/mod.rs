@@ -112,6 +112,36 @@ pub fn load_str<W>(registry: &Registry<W>, name: &str, text: &str) -> Result<Loa
     load(registry, &p, Path::new(name), None)
 }
 
+/// Most findings reported for a file and its includes. Past this many the input is not a
+/// tree file with mistakes but something else, and every further finding would only bury
+/// the first ones (and take time and memory to print).
+pub const MAX_FINDINGS: usize = 500;
+
+/// Keep the first [`MAX_FINDINGS`] findings and say, where the rest begin, how many more
+/// there were.
+fn cap_findings(diags: &mut Vec<Diagnostic>) {
+    if diags.len() <= MAX_FINDINGS {
+        return;
+    }
+    let rest = diags.split_off(MAX_FINDINGS);
+    let errors = rest
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .count();
+    let first = &rest[0];
+    let message = format!(
+        "{} more findings from here on are not shown ({errors} errors, {} warnings)",
+        rest.len(),
+        rest.len() - errors
+    );
+    let d = if errors > 0 {
+        Diagnostic::error("too-many-findings", first.file, first.span.clone(), message)
+    } else {
+        Diagnostic::warning("too-many-findings", first.file, first.span.clone(), message)
+    };
+    diags.push(d.with_help("fix the findings above first"));
+}
+
 /// `want`: None = validate only; Some(None) = build main; Some(Some(t)) = build tree t.
 fn run<W>(
     registry: &Registry<W>,
@@ -190,6 +220,7 @@ fn run<W>(
     // The tree to run is built first; every other tree is then built on its own so that
     // unused trees are checked too. A file whose trees explode in size stops early.
     let mut made = 0;
+    let budget = std::cell::Cell::new(suggest::COMPARISONS_PER_LOAD);
     let keep_first = order.iter().position(|t| target == Some(t.name.as_str()));
     let rest = (0..order.len()).filter(|i| Some(*i) != keep_first);
     for i in keep_first.into_iter().chain(rest) {
@@ -209,7 +240,8 @@ fn run<W>(
         }
         let keep = Some(i) == keep_first;
         let warn = keep || !referenced.contains(t.name.as_str());
-        let (tree, d, n) = Compiler::new(registry, &trees, &set.sources).build(&t.name, warn);
+        let (tree, d, n) =
+            Compiler::new(registry, &trees, &set.sources, &budget).build(&t.name, warn);
         made += n;
         diags.extend(d);
         if keep {
@@ -219,6 +251,7 @@ fn run<W>(
     let mut seen = HashSet::new();
     diags.retain(|d| seen.insert((d.file, d.span.clone(), d.message.clone())));
     diags.sort_by_key(|d| (d.file, d.span.start, d.severity));
+    cap_findings(&mut diags);
     let report = Report {
         sources: set.sources,
         diagnostics: diags,

@@ -1,5 +1,6 @@
 //! The structure of a tree file, read from its RON value with every mistake collected.
 
+use std::collections::HashSet;
 use std::ops::Range;
 use std::time::Duration;
 
@@ -298,17 +299,15 @@ impl ModelReader<'_> {
                 },
                 "blackboard" => match &value.kind {
                     AstKind::Map(entries) => {
+                        // A set, not a scan of the keys so far: 100k keys stay linear.
+                        let mut seen = HashSet::new();
                         for (k, v) in entries {
                             match &k.kind {
-                                AstKind::Str(key)
-                                    if decl.blackboard.iter().any(|(x, _, _)| x == key) =>
-                                {
-                                    self.error(
-                                        "duplicate",
-                                        k.span.clone(),
-                                        format!("blackboard key `{key}` is given twice"),
-                                    )
-                                }
+                                AstKind::Str(key) if !seen.insert(key.as_str()) => self.error(
+                                    "duplicate",
+                                    k.span.clone(),
+                                    format!("blackboard key `{key}` is given twice"),
+                                ),
                                 AstKind::Str(key) => {
                                     decl.blackboard
                                         .push((key.clone(), k.span.clone(), v.clone()))
@@ -710,6 +709,7 @@ impl ModelReader<'_> {
             return None;
         };
         let mut out: Vec<(Ident, Ast)> = Vec::new();
+        let mut seen = HashSet::new();
         for (k, v) in entries {
             let AstKind::Str(key) = &k.kind else {
                 self.error(
@@ -719,7 +719,7 @@ impl ModelReader<'_> {
                 );
                 continue;
             };
-            if out.iter().any(|(i, _)| &i.name == key) {
+            if !seen.insert(key.as_str()) {
                 self.error(
                     "duplicate",
                     k.span.clone(),

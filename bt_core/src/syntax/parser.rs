@@ -44,6 +44,12 @@ pub fn parse(text: &str) -> Result<Ast, SyntaxError> {
     Ok(v)
 }
 
+/// Format characters that print as nothing: zero-width spaces and joiners, direction
+/// marks and overrides, the byte-order mark.
+fn is_invisible(c: char) -> bool {
+    matches!(c, '\u{200b}'..='\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2060}'..='\u{2064}' | '\u{feff}')
+}
+
 struct Parser<'a> {
     s: &'a [u8],
     text: &'a str,
@@ -79,6 +85,10 @@ impl Parser<'_> {
     fn found(&self) -> String {
         match self.text.get(self.pos..).and_then(|r| r.chars().next()) {
             None => "the end of the file".into(),
+            // Invisible and control characters by their code point, never raw.
+            Some(c) if c.is_control() || (c.is_whitespace() && c != ' ') || is_invisible(c) => {
+                format!("the character U+{:04X}", c as u32)
+            }
             Some(c) => format!("`{c}`"),
         }
     }
@@ -306,8 +316,9 @@ impl Parser<'_> {
                 let v = p.value()?;
                 Ok((id, v))
             })?;
-            for (i, (f, _)) in fields.iter().enumerate() {
-                if fields[..i].iter().any(|(g, _)| g.name == f.name) {
+            let mut seen = std::collections::HashSet::new();
+            for (f, _) in &fields {
+                if !seen.insert(f.name.as_str()) {
                     return Err(
                         self.err(f.span.clone(), format!("field `{}` is given twice", f.name))
                     );

@@ -134,11 +134,13 @@ impl HalConfig {
     /// Read and check a configuration file.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError {
-            path: name.clone(),
-            line: 1,
-            column: 1,
-            message: format!("cannot read the HAL configuration: {e}"),
+        let text = crate::text::read_text(path, "HAL configuration", 1 << 20).map_err(|e| {
+            ConfigError {
+                path: name.clone(),
+                line: e.line,
+                column: e.column,
+                message: e.message,
+            }
         })?;
         Self::parse(&name, &text)
     }

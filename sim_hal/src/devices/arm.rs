@@ -83,6 +83,11 @@ pub struct SimArm {
     pub(crate) peel_damping: Matrix3<f64>,
     /// Tool point to the surface of the pad that holds a tape, along tool z, m.
     pub(crate) pad: f64,
+    /// An injected fault that has stopped the arm (`Scenario::faults`): it holds where it
+    /// stopped and refuses commands, with this reason.
+    pub(crate) down: Option<String>,
+    /// An injected fault under which no target has a joint solution.
+    pub(crate) ik_locked: bool,
     stuck: u32,
     now: Duration,
 }
@@ -109,6 +114,8 @@ impl SimArm {
             tape_stiffness: Matrix3::zeros(),
             peel_damping: Matrix3::zeros(),
             pad: 0.0,
+            down: None,
+            ik_locked: false,
             stuck: 0,
             now: Duration::ZERO,
         }
@@ -149,6 +156,18 @@ impl SimArm {
     }
 
     /// Advance by `dt` at time `now` (end of the step).
+    /// Stop the arm for good, with `why` (an injected fault): it holds where it is.
+    pub(crate) fn break_down(&mut self, why: String) {
+        if self.down.is_none() {
+            self.active = Active::Hold {
+                target: self.tool,
+                mode: ControlMode::Position,
+            };
+            self.motion = Motion::Stopped(StopReason::Safety(why.clone()));
+            self.down = Some(why);
+        }
+    }
+
     pub(crate) fn step(&mut self, now: Duration, dt: f64) {
         self.now = now;
         let along = |p: &Pose, d: &Vec3| (p.translation.vector).dot(d);
@@ -331,6 +350,9 @@ impl Arm for SimArm {
 
     fn command(&mut self, cmd: ArmCommand) -> Result<(), HalError> {
         cmd.validate()?;
+        if let Some(why) = &self.down {
+            return Err(HalError::Device(why.clone()));
+        }
         match cmd {
             ArmCommand::Follow { trajectory, mode } => {
                 self.active = Active::Follow {
@@ -398,10 +420,30 @@ impl Arm for SimArm {
     }
 
     fn kinematics(&self) -> Option<Chain> {
-        Some(self.chain.clone())
+        if !self.ik_locked {
+            return Some(self.chain.clone());
+        }
+        // Every joint pinned to where it is: no target, this pose included, keeps the
+        // reach check's margin from the limits, as with a joint locked at its limit.
+        let mut joints = self.chain.joints().clone();
+        for (j, q) in joints.iter_mut().zip(self.q.iter()) {
+            j.lower = q - 1e-4;
+            j.upper = q + 1e-4;
+        }
+        Chain::new(
+            joints,
+            *self.chain.flange_offset(),
+            self.chain.base_link(),
+            self.chain.flange_link(),
+        )
+        .map(|c| c.with_tool(*self.chain.tool()))
+        .ok()
     }
 
     fn health(&self) -> Health {
-        Health::Ok
+        match &self.down {
+            Some(why) => Health::Fault(why.clone()),
+            None => Health::Ok,
+        }
     }
 }

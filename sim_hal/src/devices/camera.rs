@@ -22,6 +22,10 @@ pub struct SimCamera {
     pub(crate) fingertip: Option<(Vec3, f64)>,
     pub(crate) tapes: Vec<TapeRegion>,
     pub(crate) now: Duration,
+    /// Injected faults: the segmentation sees no tape, or labels what lies this far
+    /// beside the tape (world frame, m) as tape.
+    pub(crate) blind: bool,
+    pub(crate) shift: Vec3,
 }
 
 /// Where a tape lies, as the segmentation labels it.
@@ -98,6 +102,8 @@ impl SimCamera {
             fingertip: None,
             tapes: Vec::new(),
             now: Duration::ZERO,
+            blind: false,
+            shift: Vec3::zeros(),
         }
     }
 
@@ -122,7 +128,8 @@ impl SimCamera {
                 if let Some(t) = hit {
                     depth.data[(v * width + u) as usize] = t as f32;
                     let p = origin + dir * t;
-                    tape.set(u, v, self.tapes.iter().any(|s| s.covers(&p)));
+                    let q = p - self.shift;
+                    tape.set(u, v, !self.blind && self.tapes.iter().any(|s| s.covers(&q)));
                 }
                 if let Some((c, r)) = self.fingertip
                     && let Some(t_tip) = ray_sphere(&origin, &dir, &c, r)

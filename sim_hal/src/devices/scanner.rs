@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use hal::{HalError, Health, SurfaceMesh, SurfaceScanner};
+use hal::{HalError, Health, SurfaceMesh, SurfaceScanner, Vec3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -13,6 +13,10 @@ pub struct SimScanner {
     pub(crate) truth: Arc<SurfaceMesh>,
     pub(crate) noise_m: f64,
     pub(crate) rng: ChaCha8Rng,
+    /// Injected faults: no triangle within this distance of this point (m), and NaN
+    /// vertices in the reconstruction.
+    pub(crate) hole: Option<(Vec3, f64)>,
+    pub(crate) nan: bool,
 }
 
 impl SimScanner {
@@ -21,6 +25,8 @@ impl SimScanner {
             truth,
             noise_m,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            hole: None,
+            nan: false,
         }
     }
 }
@@ -36,7 +42,24 @@ impl SurfaceScanner for SimScanner {
             .zip(self.truth.vertex_normals())
             .map(|(p, n)| p + n * normal.sample(&mut self.rng))
             .collect();
-        SurfaceMesh::new(v, self.truth.triangles().to_vec())
+        if self.nan {
+            // What a failed reconstruction hands over: the mesh type refuses it.
+            let mut v = v;
+            v[0] = Vec3::from_element(f64::NAN);
+            return SurfaceMesh::new(v, self.truth.triangles().to_vec())
+                .map_err(|e| HalError::Device(format!("reconstruction failed: {e}")));
+        }
+        let triangles: Vec<[u32; 3]> = match self.hole {
+            Some((at, r)) => self
+                .truth
+                .triangles()
+                .iter()
+                .copied()
+                .filter(|t| t.iter().all(|&i| (v[i as usize] - at).norm() > r))
+                .collect(),
+            None => self.truth.triangles().to_vec(),
+        };
+        SurfaceMesh::new(v, triangles)
             .map_err(|e| HalError::Device(format!("reconstruction failed: {e}")))
     }
     fn health(&self) -> Health {

@@ -357,7 +357,9 @@ impl ScratchTapeEdge {
     fn tick(&mut self, cx: &mut Ctx<'_, Robot>, run: &mut Attempt) -> NodeResult {
         match cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().motion {
             Motion::Stopped(StopReason::Safety(why)) => {
-                self.finish(cx, run)?;
+                // The outputs say how far it got; the failure is the stop, whatever the ERL
+                // (found by `redress eval faults`: an F/T spike read as `not_lifted`).
+                let _ = self.finish(cx, run);
                 return Err(Failure::new("safety", why));
             }
             Motion::Stopped(StopReason::Unreachable(why)) => {

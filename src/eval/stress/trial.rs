@@ -1,0 +1,299 @@
+//! One stress trial — a catalog procedure run whole in its randomized world — and all of
+//! them in parallel, collected in input order.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use bt_core::Status;
+use rayon::prelude::*;
+
+use super::draw::Draw;
+use crate::catalog::Procedure;
+use crate::execute::{Ran, run_procedure};
+use crate::runner::{Finish, Settings};
+
+/// Robot time after which a trial is halted as hung: the slowest procedure (hip, four
+/// strips) takes about 265 s, and retries can add a few minutes.
+pub const MAX_TIME: Duration = Duration::from_secs(900);
+
+/// The phases a procedure's peak skin force is reported for: its steps, every `strip_N`
+/// taken together.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// `remove_dressing`: lift, grasp and peel the old dressing.
+    Remove,
+    /// `discard`: drop it in the bin.
+    Discard,
+    /// `place_gauze`: the fresh pad on the wound.
+    Gauze,
+    /// `strip_1` … `strip_N`: take each strip from the dispenser and place it.
+    Strips,
+}
+
+impl Phase {
+    /// Every phase, in the procedures' order.
+    pub const ALL: [Phase; 4] = [Phase::Remove, Phase::Discard, Phase::Gauze, Phase::Strips];
+
+    /// The step name (or names, for strips) in the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Remove => "remove_dressing",
+            Phase::Discard => "discard",
+            Phase::Gauze => "place_gauze",
+            Phase::Strips => "strips",
+        }
+    }
+
+    /// The phase a step of that name belongs to, if any (`abort` is none).
+    pub fn of_step(name: &str) -> Option<Phase> {
+        match name {
+            "remove_dressing" => Some(Phase::Remove),
+            "discard" => Some(Phase::Discard),
+            "place_gauze" => Some(Phase::Gauze),
+            _ => name
+                .strip_prefix("strip_")
+                .and_then(|k| k.parse::<u32>().ok())
+                .map(|_| Phase::Strips),
+        }
+    }
+}
+
+/// One trial to run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StressSpec {
+    /// Its index in the batch, from 0.
+    pub index: u64,
+    /// Which of the batch's procedures it runs.
+    pub procedure: usize,
+    /// Its world's parameters.
+    pub draw: Draw,
+}
+
+/// How a trial ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// The tree succeeded and no safety fault was left.
+    Success,
+    /// The tree failed (most often in its safe abort).
+    Failure,
+    /// Still running at [`MAX_TIME`].
+    Timeout,
+    /// The simulator's control loop failed.
+    Simulator,
+    /// The tree succeeded, but the safety envelope's fault was still active.
+    Fault,
+}
+
+impl Verdict {
+    /// The word in the CSV.
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Success => "success",
+            Verdict::Failure => "failure",
+            Verdict::Timeout => "timeout",
+            Verdict::Simulator => "simulator",
+            Verdict::Fault => "fault",
+        }
+    }
+}
+
+/// What one trial did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StressOutcome {
+    /// How it ended.
+    pub verdict: Verdict,
+    /// The step it failed in (for an abort, the step whose failure made the tree abort).
+    pub step: Option<String>,
+    /// The failure's code (for an abort, its cause's).
+    pub code: Option<String>,
+    /// The failure's message.
+    pub message: Option<String>,
+    /// Largest true skin force in each of [`Phase::ALL`], N; `None` for a phase not reached.
+    pub phases: [Option<f64>; 4],
+    /// Largest true skin force of the whole run, N.
+    pub peak_skin_force_n: f64,
+    /// Runs of ≥ 2 control steps above the envelope's limit.
+    pub breaches: u64,
+    /// The longest run above it, control steps.
+    pub longest_breach_steps: u64,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+    /// The body region's force limit, N (ISO/TS 15066).
+    pub region_limit_n: f64,
+    /// Strips lying on the skin, no longer held.
+    pub strips_placed: usize,
+    /// The lowest coverage of those, 0..=1 (`None`: none placed).
+    pub min_coverage: Option<f64>,
+    /// Wrinkles in all of them.
+    pub wrinkles: usize,
+    /// Its recording, when kept (failed trials with `--record-failures`).
+    pub recording: Option<PathBuf>,
+}
+
+/// A trial and what came of it: an outcome, or why it could not run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StressRecord {
+    /// The trial.
+    pub spec: StressSpec,
+    /// Its outcome, or why there is none.
+    pub result: Result<StressOutcome, String>,
+}
+
+/// The recording a trial writes under `dir` (kept only when it fails).
+pub fn recording_path(dir: &Path, spec: &StressSpec, id: &str) -> PathBuf {
+    dir.join(format!("{:04}-{id}-{}.mcap", spec.index, spec.draw.seed))
+}
+
+/// Run one trial: procedure `p` in its world with `spec`'s draw; with `failures`, the run
+/// is recorded there and the file kept only when the trial did not succeed (recording
+/// every run and deleting the good ones is what guarantees the file is of the very run
+/// counted).
+pub fn stress_trial(
+    p: &Procedure,
+    spec: &StressSpec,
+    failures: Option<&Path>,
+) -> Result<StressOutcome, String> {
+    let mut world = p.world(Some(spec.draw.seed)).map_err(|e| e.to_string())?;
+    spec.draw.apply(&mut world);
+    world
+        .validate(&p.scenario.display().to_string())
+        .map_err(|e| e.to_string())?;
+    let path = failures.map(|d| recording_path(d, spec, &p.id));
+    let settings = Settings {
+        max_time: MAX_TIME,
+        ..Settings::default()
+    };
+    let (ran, truth) =
+        run_procedure(p, world, path.as_deref(), settings).map_err(|e| e.to_string())?;
+    let mut outcome = outcome(&ran, truth.region_limit);
+    let placed: Vec<_> = truth.strips.iter().filter(|s| !s.held).collect();
+    outcome.strips_placed = placed.len();
+    outcome.min_coverage = placed.iter().map(|s| s.coverage).reduce(f64::min);
+    outcome.wrinkles = placed.iter().map(|s| s.wrinkles).sum();
+    if let Some(path) = path {
+        if outcome.verdict == Verdict::Success {
+            // Best effort: a file left behind costs disk space, not a result.
+            let _ = std::fs::remove_file(&path);
+        } else {
+            outcome.recording = Some(path);
+        }
+    }
+    Ok(outcome)
+}
+
+/// The outcome of a finished run (strips and recording left empty).
+pub fn outcome(ran: &Ran, region_limit_n: f64) -> StressOutcome {
+    let r = &ran.report;
+    let t = &ran.telemetry;
+    let verdict = match (&ran.outcome.finish, &t.safety_fault) {
+        (Finish::Done(Status::Success), None) => Verdict::Success,
+        (Finish::Done(Status::Success), Some(_)) => Verdict::Fault,
+        (Finish::Done(_), _) => Verdict::Failure,
+        (Finish::StillRunning, _) => Verdict::Timeout,
+        (Finish::Backend(_), _) => Verdict::Simulator,
+    };
+    // The step that did not finish: the first failed or stopped one other than the abort
+    // (which fails whenever it runs).
+    let step = r
+        .steps
+        .iter()
+        .find(|s| s.name != "abort" && (s.status == "failure" || s.status == "stopped"))
+        .map(|s| s.name.clone());
+    let failure = r.cause.as_ref().or(r.failure.as_ref());
+    let (code, message) = match (verdict, failure) {
+        (Verdict::Success, _) => (None, None),
+        (_, Some(f)) => (Some(f.code.clone()), Some(f.message.clone())),
+        (Verdict::Fault, None) => (Some("safety_fault".into()), t.safety_fault.clone()),
+        (Verdict::Timeout, None) => (
+            Some("timeout".into()),
+            Some(format!("still running after {} s", MAX_TIME.as_secs())),
+        ),
+        (_, None) => (Some(verdict.word().into()), Some(r.result.clone())),
+    };
+    let mut phases = [None; 4];
+    for s in &r.steps {
+        let (Some(phase), Some(f)) = (Phase::of_step(&s.name), s.peak_skin_force_n) else {
+            continue;
+        };
+        let k = phase as usize;
+        phases[k] = Some(phases[k].map_or(f, |g: f64| g.max(f)));
+    }
+    StressOutcome {
+        verdict,
+        step: (verdict != Verdict::Success).then_some(step).flatten(),
+        code,
+        message,
+        phases,
+        peak_skin_force_n: r.peak_skin_force_n.unwrap_or(t.peak_skin_force),
+        breaches: t.breaches,
+        longest_breach_steps: t.longest_breach_steps,
+        sim_time_s: r.robot_time_s,
+        region_limit_n,
+        strips_placed: 0,
+        min_coverage: None,
+        wrinkles: 0,
+        recording: None,
+    }
+}
+
+/// Run every trial of `specs` on `jobs` threads (at least one), in `specs`' order; `done`
+/// is called after each, from its worker. A panicking trial is recorded as an error: one
+/// broken trial must not throw the others away.
+pub fn run_all<F, D>(
+    specs: &[StressSpec],
+    jobs: usize,
+    done: D,
+    trial: F,
+) -> Result<Vec<StressRecord>, rayon::ThreadPoolBuildError>
+where
+    F: Fn(&StressSpec) -> Result<StressOutcome, String> + Sync,
+    D: Fn() + Sync,
+{
+    // A pool of its own, as `eval placement`'s: `--jobs` holds whatever the global pool is.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .thread_name(|i| format!("stress-{i}"))
+        .build()?;
+    Ok(pool.install(|| {
+        // An indexed parallel iterator collects into input order.
+        specs
+            .par_iter()
+            .map(|spec| {
+                let result = catch_unwind(AssertUnwindSafe(|| trial(spec)))
+                    .unwrap_or_else(|p| Err(format!("panicked: {}", panic_text(&*p))));
+                done();
+                StressRecord {
+                    spec: spec.clone(),
+                    result,
+                }
+            })
+            .collect()
+    }))
+}
+
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "a panic without a message".to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_map_to_phases() {
+        assert_eq!(Phase::of_step("remove_dressing"), Some(Phase::Remove));
+        assert_eq!(Phase::of_step("strip_3"), Some(Phase::Strips));
+        assert_eq!(Phase::of_step("strip_x"), None);
+        assert_eq!(Phase::of_step("abort"), None);
+        for p in Phase::ALL {
+            assert_eq!(Phase::ALL[p as usize], p);
+        }
+    }
+}

@@ -1,0 +1,48 @@
+//! The fuzz harness the loaders' fuzz tests share (bt_core, sim_hal and the CLI's inputs):
+//! proptest with a case count `FUZZ_CASES` can raise, and the executions counted.
+//! Included by path (`#[path = ".../tests/support/fuzz.rs"] mod fuzz;`): test crates of
+//! different packages cannot share a module otherwise.
+
+use std::fmt::Debug;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use proptest::strategy::Strategy;
+use proptest::test_runner::{Config, TestRunner};
+
+/// Cases of a target: `default`, or `FUZZ_CASES` (divided by `divisor`) when it is set.
+pub fn cases(default: u32, divisor: u32) -> u32 {
+    std::env::var("FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse::<u32>().ok())
+        .map_or(default, |n| (n / divisor).max(1))
+}
+
+/// Run `check` on `cases` inputs of `strategy`; a panic fails the test with the smallest
+/// input that still panics. Prints the number of executions.
+pub fn fuzz<S: Strategy>(name: &str, cases: u32, strategy: S, check: impl Fn(S::Value))
+where
+    S::Value: Debug,
+{
+    let mut runner = TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let runs = AtomicU64::new(0);
+    let start = Instant::now();
+    let result = runner.run(&strategy, |v| {
+        runs.fetch_add(1, Ordering::Relaxed);
+        check(v);
+        Ok(())
+    });
+    let n = runs.load(Ordering::Relaxed);
+    eprintln!("fuzz {name}: {n} executions in {:.1?}", start.elapsed());
+    if let Err(e) = result {
+        panic!("fuzz {name}: {e}");
+    }
+    assert!(
+        n >= u64::from(cases),
+        "fuzz {name}: {n} of {cases} cases ran"
+    );
+}
