@@ -82,11 +82,41 @@ where
     F: Fn(&TrialSpec) -> Result<TrialOutcome, TrialError> + Sync,
     D: Fn() + Sync,
 {
+    let results = in_parallel(specs, jobs, "eval", done, trial, TrialError::Panicked)?;
+    Ok(specs
+        .iter()
+        .zip(results)
+        .map(|(spec, result)| TrialRecord {
+            spec: spec.clone(),
+            result,
+        })
+        .collect())
+}
+
+/// Run `trial` on every spec on a pool of `jobs` threads (at least one) named `name-i`,
+/// results in the order of `specs`; `done` is called after each, from its worker. A
+/// trial that panics gives `Err(panicked(message))`: one broken trial must not throw the
+/// others' results away.
+pub fn in_parallel<S, T, E, F, D>(
+    specs: &[S],
+    jobs: usize,
+    name: &'static str,
+    done: D,
+    trial: F,
+    panicked: fn(String) -> E,
+) -> Result<Vec<Result<T, E>>, rayon::ThreadPoolBuildError>
+where
+    S: Sync,
+    T: Send,
+    E: Send,
+    F: Fn(&S) -> Result<T, E> + Sync,
+    D: Fn() + Sync,
+{
     // A pool of its own rather than rayon's global one: `--jobs` is honoured even when
     // the global pool was already started with another size (tests, library callers).
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
-        .thread_name(|i| format!("eval-{i}"))
+        .thread_name(move |i| format!("{name}-{i}"))
         .build()?;
     Ok(pool.install(|| {
         // An indexed parallel iterator collects into input order.
@@ -94,12 +124,9 @@ where
             .par_iter()
             .map(|spec| {
                 let result = catch_unwind(AssertUnwindSafe(|| trial(spec)))
-                    .unwrap_or_else(|payload| Err(TrialError::Panicked(panic_message(&*payload))));
+                    .unwrap_or_else(|payload| Err(panicked(panic_message(&*payload))));
                 done();
-                TrialRecord {
-                    spec: spec.clone(),
-                    result,
-                }
+                result
             })
             .collect()
     }))

@@ -1,12 +1,10 @@
 //! One stress trial — a catalog procedure run whole in its randomized world — and all of
 //! them in parallel, collected in input order.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use bt_core::Status;
-use rayon::prelude::*;
 
 use super::draw::Draw;
 use crate::catalog::Procedure;
@@ -250,36 +248,17 @@ where
     F: Fn(&StressSpec) -> Result<StressOutcome, String> + Sync,
     D: Fn() + Sync,
 {
-    // A pool of its own, as `eval placement`'s: `--jobs` holds whatever the global pool is.
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .thread_name(|i| format!("stress-{i}"))
-        .build()?;
-    Ok(pool.install(|| {
-        // An indexed parallel iterator collects into input order.
-        specs
-            .par_iter()
-            .map(|spec| {
-                let result = catch_unwind(AssertUnwindSafe(|| trial(spec)))
-                    .unwrap_or_else(|p| Err(format!("panicked: {}", panic_text(&*p))));
-                done();
-                StressRecord {
-                    spec: spec.clone(),
-                    result,
-                }
-            })
-            .collect()
-    }))
-}
-
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "a panic without a message".to_owned()
-    }
+    let results = crate::eval::run::in_parallel(specs, jobs, "stress", done, trial, |m| {
+        format!("panicked: {m}")
+    })?;
+    Ok(specs
+        .iter()
+        .zip(results)
+        .map(|(spec, result)| StressRecord {
+            spec: spec.clone(),
+            result,
+        })
+        .collect())
 }
 
 #[cfg(test)]
