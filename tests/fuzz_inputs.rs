@@ -18,49 +18,12 @@ use sim_hal::anatomy::load_mesh;
 
 #[path = "support/fuzz.rs"]
 mod fuzz_harness;
-use fuzz_harness::{cases, fuzz};
+use fuzz_harness::{Edit, cases, fuzz};
 
-/// One edit: (operation, position, length, byte, another seed).
-type Edit = (u8, usize, usize, u8, usize);
-
-/// Edits of a file: delete, duplicate or overwrite a span, flip a bit, insert a token, cut
-/// it short, or splice in part of another seed.
+/// [`fuzz_harness::mutate`] of seeds held as owned bytes.
 fn mutate(seeds: &[Vec<u8>], base: usize, edits: &[Edit], tokens: &[&[u8]]) -> Vec<u8> {
-    let mut b = seeds[base % seeds.len()].clone();
-    for &(op, pos, len, byte, other) in edits {
-        if b.is_empty() {
-            b.push(byte);
-            continue;
-        }
-        let at = pos % b.len();
-        let end = (at + len % 16).min(b.len());
-        match op % 8 {
-            0 => {
-                b.drain(at..end);
-            }
-            1 => {
-                let dup: Vec<u8> = b[at..end].to_vec();
-                b.splice(at..at, dup);
-            }
-            2 => b[at] = byte,
-            3 => b[at] ^= 1 << (byte % 8),
-            4 => b.truncate(at),
-            5 => {
-                let src = &seeds[other % seeds.len()];
-                if !src.is_empty() {
-                    let from = len.wrapping_mul(31) % src.len();
-                    let to = (from + 1 + len % 200).min(src.len());
-                    b.splice(at..at, src[from..to].iter().copied());
-                }
-            }
-            _ if !tokens.is_empty() => {
-                let t = tokens[usize::from(byte) % tokens.len()];
-                b.splice(at..at, t.iter().copied());
-            }
-            _ => b.insert(at, byte),
-        }
-    }
-    b
+    let seeds: Vec<&[u8]> = seeds.iter().map(Vec::as_slice).collect();
+    fuzz_harness::mutate(&seeds, base, edits, tokens)
 }
 
 fn edits(max: usize) -> impl Strategy<Value = Vec<Edit>> {

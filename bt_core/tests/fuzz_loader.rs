@@ -17,7 +17,7 @@ use proptest::prelude::*;
 
 #[path = "../../tests/support/fuzz.rs"]
 mod fuzz_harness;
-use fuzz_harness::fuzz;
+use fuzz_harness::{Edit, fuzz};
 
 /// Cases of a target: `default`, or `FUZZ_CASES` when it is set.
 fn cases(default: u32) -> u32 {
@@ -125,46 +125,10 @@ const TOKENS: &[&str] = &[
     "\r\n",
 ];
 
-/// One edit of a file: (operation, position, length, byte, another seed).
-type Edit = (u8, usize, usize, u8, usize);
-
-/// Edits that keep most of a valid file: delete, duplicate or overwrite a span, flip a bit,
-/// insert a token, cut the file short, or splice in a span of another seed.
+/// [`fuzz_harness::mutate`] with the tree syntax's tokens.
 fn mutate(seeds: &[&[u8]], base: usize, edits: &[Edit]) -> Vec<u8> {
-    let mut b = seeds[base % seeds.len()].to_vec();
-    for &(op, pos, len, byte, other) in edits {
-        if b.is_empty() {
-            b.push(byte);
-            continue;
-        }
-        let at = pos % b.len();
-        let end = (at + len % 16).min(b.len());
-        match op % 8 {
-            0 => {
-                b.drain(at..end);
-            }
-            1 => {
-                let dup: Vec<u8> = b[at..end].to_vec();
-                b.splice(at..at, dup);
-            }
-            2 => b[at] = byte,
-            3 => b[at] ^= 1 << (byte % 8),
-            4 => b.truncate(at),
-            5 => {
-                let src = seeds[other % seeds.len()];
-                if !src.is_empty() {
-                    let from = (len.wrapping_mul(31)) % src.len();
-                    let to = (from + 1 + len % 200).min(src.len());
-                    b.splice(at..at, src[from..to].iter().copied());
-                }
-            }
-            _ => {
-                let t = TOKENS[usize::from(byte) % TOKENS.len()].as_bytes();
-                b.splice(at..at, t.iter().copied());
-            }
-        }
-    }
-    b
+    let tokens: Vec<&[u8]> = TOKENS.iter().map(|t| t.as_bytes()).collect();
+    fuzz_harness::mutate(seeds, base, edits, &tokens)
 }
 
 fn seeds() -> Vec<&'static [u8]> {

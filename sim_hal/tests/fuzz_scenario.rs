@@ -13,7 +13,7 @@ use sim_hal::{Scenario, Sim};
 
 #[path = "../../tests/support/fuzz.rs"]
 mod fuzz_harness;
-use fuzz_harness::{cases, fuzz};
+use fuzz_harness::{Edit, cases, fuzz};
 
 const SEEDS: &[&str] = &[
     include_str!("../../trees/scenarios/leg_dressing.ron"),
@@ -86,44 +86,14 @@ const TOKENS: &[&str] = &[
     "\u{feff}",
 ];
 
-/// Edits of a scenario's text: delete, duplicate or overwrite a span, flip a bit, insert a
-/// token, cut it short, or splice in part of another seed.
-fn mutate(base: usize, edits: &[(u8, usize, usize, u8, usize)]) -> Vec<u8> {
-    let mut b = SEEDS[base % SEEDS.len()].as_bytes().to_vec();
-    for &(op, pos, len, byte, other) in edits {
-        if b.is_empty() {
-            b.push(byte);
-            continue;
-        }
-        let at = pos % b.len();
-        let end = (at + len % 16).min(b.len());
-        match op % 8 {
-            0 => {
-                b.drain(at..end);
-            }
-            1 => {
-                let dup: Vec<u8> = b[at..end].to_vec();
-                b.splice(at..at, dup);
-            }
-            2 => b[at] = byte,
-            3 => b[at] ^= 1 << (byte % 8),
-            4 => b.truncate(at),
-            5 => {
-                let src = SEEDS[other % SEEDS.len()].as_bytes();
-                let from = len.wrapping_mul(31) % src.len();
-                let to = (from + 1 + len % 120).min(src.len());
-                b.splice(at..at, src[from..to].iter().copied());
-            }
-            _ => {
-                let t = TOKENS[usize::from(byte) % TOKENS.len()].as_bytes();
-                b.splice(at..at, t.iter().copied());
-            }
-        }
-    }
-    b
+/// [`fuzz_harness::mutate`] of the seed scenarios with RON's tokens.
+fn mutate(base: usize, edits: &[Edit]) -> Vec<u8> {
+    let seeds: Vec<&[u8]> = SEEDS.iter().map(|s| s.as_bytes()).collect();
+    let tokens: Vec<&[u8]> = TOKENS.iter().map(|t| t.as_bytes()).collect();
+    fuzz_harness::mutate(&seeds, base, edits, &tokens)
 }
 
-fn edits() -> impl Strategy<Value = Vec<(u8, usize, usize, u8, usize)>> {
+fn edits() -> impl Strategy<Value = Vec<Edit>> {
     proptest::collection::vec(
         (
             any::<u8>(),

@@ -46,3 +46,46 @@ where
         "fuzz {name}: {n} of {cases} cases ran"
     );
 }
+
+/// One edit: (operation, position, length, byte, another seed).
+pub type Edit = (u8, usize, usize, u8, usize);
+
+/// Edits of a file: delete, duplicate or overwrite a span, flip a bit, insert a token, cut
+/// it short, or splice in part of another seed.
+pub fn mutate(seeds: &[&[u8]], base: usize, edits: &[Edit], tokens: &[&[u8]]) -> Vec<u8> {
+    let mut b = seeds[base % seeds.len()].to_vec();
+    for &(op, pos, len, byte, other) in edits {
+        if b.is_empty() {
+            b.push(byte);
+            continue;
+        }
+        let at = pos % b.len();
+        let end = (at + len % 16).min(b.len());
+        match op % 8 {
+            0 => {
+                b.drain(at..end);
+            }
+            1 => {
+                let dup: Vec<u8> = b[at..end].to_vec();
+                b.splice(at..at, dup);
+            }
+            2 => b[at] = byte,
+            3 => b[at] ^= 1 << (byte % 8),
+            4 => b.truncate(at),
+            5 => {
+                let src = seeds[other % seeds.len()];
+                if !src.is_empty() {
+                    let from = len.wrapping_mul(31) % src.len();
+                    let to = (from + 1 + len % 200).min(src.len());
+                    b.splice(at..at, src[from..to].iter().copied());
+                }
+            }
+            _ if !tokens.is_empty() => {
+                let t = tokens[usize::from(byte) % tokens.len()];
+                b.splice(at..at, t.iter().copied());
+            }
+            _ => b.insert(at, byte),
+        }
+    }
+    b
+}
