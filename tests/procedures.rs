@@ -20,9 +20,19 @@ fn catalog() -> Catalog {
 
 /// Run procedure `id` with `seed` and check what a clinician would check afterwards.
 fn procedure_succeeds(id: &str, seed: u64) {
+    let world = catalog()
+        .find(id)
+        .expect("in the catalog")
+        .world(Some(seed))
+        .expect("its world loads");
+    succeeds_in(id, world, &format!("seed {seed}"));
+}
+
+/// Run procedure `id` in `world` (`seed` names it in messages) and check what a clinician
+/// would check afterwards.
+fn succeeds_in(id: &str, world: sim_hal::Scenario, seed: &str) {
     let c = catalog();
     let p = c.find(id).expect("in the catalog");
-    let world = p.world(Some(seed)).expect("its world loads");
     let settings = Settings {
         max_time: std::time::Duration::from_secs(900),
         ..Settings::default()
@@ -37,50 +47,43 @@ fn procedure_succeeds(id: &str, seed: u64) {
     assert_eq!(
         ran.outcome.finish,
         Finish::Done(Status::Success),
-        "{id} seed {seed}: {why}"
+        "{id} {seed}: {why}"
     );
     let t = &ran.telemetry;
     assert!(
         t.safety_fault.is_none(),
-        "{id} seed {seed}: {:?}",
+        "{id} {seed}: {:?}",
         t.safety_fault
     );
     assert!(
         t.peak_skin_force < truth.region_limit,
-        "{id} seed {seed}: {:.2} N on the skin",
+        "{id} {seed}: {:.2} N on the skin",
         t.peak_skin_force
     );
     // Every step ran and succeeded, the skin felt each one (or not at all: the discard).
     for s in ran.report.steps.iter().filter(|s| s.name != "abort") {
-        assert_eq!(s.status, "success", "{id} seed {seed}: {s:?}");
-        assert!(s.peak_skin_force_n.is_some(), "{id} seed {seed}: {s:?}");
+        assert_eq!(s.status, "success", "{id} {seed}: {s:?}");
+        assert!(s.peak_skin_force_n.is_some(), "{id} {seed}: {s:?}");
     }
     let old = truth.dressing.expect("an old dressing");
     assert!(
         old.detached >= old.length - 1e-3 && old.gauze_removed,
-        "{id} seed {seed}: the old dressing is off: {old:?}"
+        "{id} {seed}: the old dressing is off: {old:?}"
     );
     let pad = truth.gauze.expect("the new pad lies on the skin");
-    assert!(
-        pad.offset < 0.005 && pad.flat > 0.9,
-        "{id} seed {seed}: {pad:?}"
-    );
+    assert!(pad.offset < 0.005 && pad.flat > 0.9, "{id} {seed}: {pad:?}");
     let strips = &truth.strips;
-    assert_eq!(
-        strips.len(),
-        p.parameters.strips as usize,
-        "{id} seed {seed}"
-    );
+    assert_eq!(strips.len(), p.parameters.strips as usize, "{id} {seed}");
     for (i, s) in strips.iter().enumerate() {
-        assert!(!s.held, "{id} seed {seed}: strip {} still held", i + 1);
+        assert!(!s.held, "{id} {seed}: strip {} still held", i + 1);
         assert!(
             s.coverage >= 0.9 && s.wrinkles == 0,
-            "{id} seed {seed}: strip {} lies badly: {s:?}",
+            "{id} {seed}: strip {} lies badly: {s:?}",
             i + 1
         );
         assert!(
             (s.length * 1e3 - p.parameters.strip_length_mm).abs() < 5.0,
-            "{id} seed {seed}: strip {} is {:.1} mm, {} mm asked",
+            "{id} {seed}: strip {} is {:.1} mm, {} mm asked",
             i + 1,
             s.length * 1e3,
             p.parameters.strip_length_mm
@@ -112,6 +115,30 @@ fn the_sole_procedure_succeeds_for_five_seeds() {
 #[test]
 fn the_heel_procedure_succeeds_for_five_seeds() {
     five_seeds("heel");
+}
+
+/// The trees know the dispenser's place only as its drawn layout (`roll_end`): each of
+/// these worlds has it a millimetre off along x and y, and each failed before the nail
+/// left the roll along its normal (it pushed into the roll up to the 10 N limit) and the
+/// tape was pulled through the blade (AimAtBlade; along the end's normal the cut missed).
+#[test]
+fn a_dispenser_a_millimetre_off_its_drawn_place_still_gives_tape() {
+    for (id, dx, dy) in [
+        ("leg", 1.0, 1.0),
+        ("leg", 1.0, -1.0),
+        ("leg", -1.0, 1.0),
+        ("heel", 1.0, 1.0),
+        ("heel", 1.0, -1.0),
+    ] {
+        let mut world = catalog()
+            .find(id)
+            .expect("in the catalog")
+            .world(Some(0))
+            .expect("its world loads");
+        let d = world.dispenser.as_mut().expect("a dispenser");
+        d.at_mm = (d.at_mm.0 + dx, d.at_mm.1 + dy);
+        succeeds_in(id, world, &format!("dispenser moved ({dx}, {dy}) mm"));
+    }
 }
 
 #[test]

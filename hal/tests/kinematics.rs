@@ -496,7 +496,10 @@ fn the_unreachable_waypoint_is_named() {
     waypoints[6].pose = Pose::translation(2.0, 0.0, 0.0) * waypoints[6].pose;
     let err = check_trajectory(&chain, &ready(), &waypoints, &IkConfig::default()).unwrap_err();
     assert_eq!(err.index, 6);
-    assert_eq!(err.reason, UnreachableReason::OutOfReach);
+    assert!(
+        matches!(err.reason, UnreachableReason::OutOfReach { .. }),
+        "{err}"
+    );
     assert!(err.position_error > 1.0, "{err}");
     assert!(err.to_string().starts_with("waypoint 6 "), "{err}");
 }

@@ -41,6 +41,7 @@ pub fn register(registry: &mut Registry<Robot>) -> Result<(), RegistryError> {
     dressing::grasp_tape::register(registry)?;
     dressing::peel_dressing::register(registry)?;
     dressing::place_gauze::register(registry)?;
+    roll::aim_at_blade::register(registry)?;
     roll::pull_tape::register(registry)?;
     roll::grip_span::register(registry)?;
     roll::cut_tape::register(registry)?;

@@ -1,5 +1,5 @@
 //! Panda kinematics: the chain read from the URDF, forward kinematics and Jacobians,
-//! differential IK as a QP, and trajectory reachability.
+//! differential IK as a QP, trajectory reachability and retiming.
 //!
 //! All poses are in the arm's base frame (`panda_link0`); the tool centre point is the
 //! flange unless a tool offset is set with [`Chain::with_tool`].
@@ -7,13 +7,15 @@
 mod chain;
 mod ik;
 mod reach;
+mod retime;
 mod urdf;
 
 pub use chain::{Chain, Frames, Jacobian, Joint};
 pub use ik::{
     IkConfig, IkError, IkSolution, IkSolver, MIN_TRUST, ik_step, pose_distance, pose_error, solve,
 };
-pub use reach::{Unreachable, UnreachableReason, check_trajectory};
+pub use reach::{Unreachable, UnreachableReason, check_trajectory, solve_path};
+pub use retime::{SegmentNeed, TooSlow, retime, segment_needs};
 pub use urdf::{ChainError, PANDA_BASE_LINK, PANDA_FLANGE_LINK, PANDA_URDF};
 
 /// Franka's "ready" configuration (elbow up, flange pointing down), rad.

@@ -35,7 +35,7 @@ use nalgebra::UnitQuaternion;
 use super::pinch::{HELD, pinch_force, set_pinch};
 use crate::Robot;
 use crate::fail::{self, check_literal, in_range, point, positive_force, read};
-use crate::motion::straight::{hold_on_halt, progress, straight, transit};
+use crate::motion::straight::{hold_on_halt, leave, progress, straight, transit};
 use crate::sensing::ft_force;
 use hal::device::{NEWTONS_PER_FORCE_UNIT, PINCH_DOFS};
 
@@ -180,7 +180,20 @@ impl GraspTape {
                 let t = self.target(cx)?;
                 let pad = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.pad();
                 let above = Self::tool_at(&t, t.grip + t.approach * (pad + ABOVE));
-                transit(cx, ArmId::Hand, above, TRAVEL, "move over the flap")?;
+                match self.aim {
+                    // The nail rests on the surface after lifting the flap.
+                    Aim::Flap { .. } => leave(
+                        cx,
+                        ArmId::Hand,
+                        t.approach,
+                        above,
+                        TRAVEL,
+                        "move over the flap",
+                    )?,
+                    Aim::Tail { .. } => {
+                        transit(cx, ArmId::Hand, above, TRAVEL, "move over the tail")?
+                    }
+                }
                 Ok(Some(Phase::Above { grip: t.grip }))
             }
             Phase::Above { grip } => {

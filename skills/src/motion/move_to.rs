@@ -22,7 +22,7 @@ use nalgebra::{Translation3, UnitQuaternion};
 
 use crate::Robot;
 use crate::fail::{self, arm_id, arm_name, check_literal, point, positive_force, read, read_opt};
-use crate::motion::reach::check_path;
+use crate::motion::reach::fit;
 
 /// Node type name in tree files.
 pub const NAME: &str = "MoveTo";
@@ -181,9 +181,13 @@ impl Leaf<Robot> for MoveTo {
         }
         let arm = cx.world.arm(goal.arm).map_err(fail::hal)?;
         let state = arm.state();
-        let command = Self::command(&goal, &state.tool)?;
-        if let ArmCommand::Follow { trajectory, .. } = &command {
-            check_path(cx.world, goal.arm, trajectory.waypoints(), "trajectory")?;
+        let mut command = Self::command(&goal, &state.tool)?;
+        if let ArmCommand::Follow { trajectory, .. } = &mut command {
+            let path = fit(cx, &[(goal.arm, trajectory.waypoints())], "trajectory")?
+                .pop()
+                .unwrap_or_default();
+            *trajectory = CartesianTrajectory::new(path)
+                .map_err(|e| Failure::new("trajectory", e.to_string()))?;
         }
         let arm = cx.world.arm(goal.arm).map_err(fail::hal)?;
         arm.command(command).map_err(fail::hal)?;

@@ -4,13 +4,12 @@
 use std::time::Duration;
 
 use bt_core::{Ctx, Failure};
-use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, StopReason};
+use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, StopReason, Vec3};
 
-use super::reach::{reach, unreachable};
+use super::reach::fit;
 use crate::Robot;
 use crate::fail;
-use crate::tape::path::{segment, straight_time};
-use hal::kinematics::UnreachableReason;
+use crate::tape::path::{Turn, segment_turning, turning_time};
 
 /// Slowest turn of the tool, rad/s, in these moves.
 const TURN_SPEED: f64 = 0.5;
@@ -28,44 +27,39 @@ pub(crate) fn straight(
     what: &str,
 ) -> Result<(), Failure> {
     let from = cx.world.arm(arm).map_err(fail::hal)?.state().tool;
-    follow(cx, arm, what, |slow| {
-        let d = (to.translation.vector - from.translation.vector).norm();
-        let turn = from.rotation.angle_to(&to.rotation);
-        let secs = (d / speed).max(turn / TURN_SPEED).max(SHORTEST) * slow;
-        let t = CartesianTrajectory::straight(
-            from,
-            to,
-            Duration::from_secs_f64(secs),
-            Duration::from_millis(10),
-        )
-        .map_err(|e| Failure::new("stopped", e.to_string()))?;
-        Ok(t.waypoints().to_vec())
-    })
+    let d = (to.translation.vector - from.translation.vector).norm();
+    let turn = from.rotation.angle_to(&to.rotation);
+    let secs = (d / speed).max(turn / TURN_SPEED).max(SHORTEST);
+    let t = CartesianTrajectory::straight(
+        from,
+        to,
+        Duration::from_secs_f64(secs),
+        Duration::from_millis(10),
+    )
+    .map_err(|e| Failure::new("stopped", e.to_string()))?;
+    follow(cx, arm, what, t.waypoints())
 }
 
-/// How many times slower a move may be retimed when a joint would be too fast for it.
-const SLOWER: [f64; 3] = [1.0, 2.0, 4.0];
-
-/// Check and command the path `make(slow)` builds, under position control: a path that
-/// needs a joint faster than its limit (near a singularity) is built again `slow` times
-/// slower, up to four times, as a planner retimes a path rather than give up on it.
+/// Command `path` under position control once [`fit`] has checked it and slowed it
+/// where the joints need it (near a singularity), as a planner retimes a path rather
+/// than give up on it.
 fn follow(
     cx: &mut Ctx<'_, Robot>,
     arm: ArmId,
     what: &str,
-    make: impl Fn(f64) -> Result<Vec<hal::Waypoint>, Failure>,
+    path: &[hal::Waypoint],
 ) -> Result<(), Failure> {
-    let mut path = Vec::new();
-    for (i, slow) in SLOWER.iter().enumerate() {
-        path = make(*slow)?;
-        match reach(cx.world, arm, &path) {
-            Ok(()) => break,
-            Err(e)
-                if matches!(e.reason, UnreachableReason::TooFast { .. })
-                    && i + 1 < SLOWER.len() => {}
-            Err(e) => return Err(unreachable(arm, what, path.len(), &e)),
-        }
-    }
+    let path = fit(cx, &[(arm, path)], what)?;
+    command(cx, arm, path)
+}
+
+/// Command the first of `paths` (as [`fit`] returns them) under position control.
+fn command(
+    cx: &mut Ctx<'_, Robot>,
+    arm: ArmId,
+    paths: Vec<Vec<hal::Waypoint>>,
+) -> Result<(), Failure> {
+    let path = paths.into_iter().next().unwrap_or_default();
     let t = CartesianTrajectory::new(path).map_err(|e| Failure::new("stopped", e.to_string()))?;
     cx.world
         .arm(arm)
@@ -98,24 +92,97 @@ pub(crate) fn transit(
     what: &str,
 ) -> Result<(), Failure> {
     let from = cx.world.arm(arm).map_err(fail::hal)?.state().tool;
+    match transit_corners(&from, &to)[..] {
+        [_] => straight(cx, arm, to, speed, what),
+        ref corners => {
+            let path: Vec<Pose> = std::iter::once(from)
+                .chain(corners.iter().copied())
+                .collect();
+            through(cx, arm, &path, speed, what)
+        }
+    }
+}
+
+/// How far a tool resting on a surface moves straight off it before travelling, m: past
+/// the tissue's give under the pad (a few mm, `sim_hal::tissue`) with room to spare.
+const LIFT_OFF: f64 = 0.008;
+
+/// [`transit`] for a tool resting on a surface (a limb, the roll): straight off it along
+/// `away` (unit, out of the surface) by [`LIFT_OFF`] first. Over a convex surface the
+/// straight line from the contact to a point above another part of it starts into the
+/// surface: found in `redress eval stress`, where the nail, moving from its scratch to
+/// over the flap on the roll, pushed sideways into the roll up to the force limit.
+pub(crate) fn leave(
+    cx: &mut Ctx<'_, Robot>,
+    arm: ArmId,
+    away: Vec3,
+    to: Pose,
+    speed: f64,
+    what: &str,
+) -> Result<(), Failure> {
+    let from = cx.world.arm(arm).map_err(fail::hal)?.state().tool;
+    let mut off = from;
+    off.translation.vector += away * LIFT_OFF;
+    let mut corners = vec![from, off];
+    corners.extend(transit_corners(&off, &to));
+    through(cx, arm, &corners, speed, what)
+}
+
+/// The poses [`transit`] passes after `from` on its way to `to`, `to` last.
+fn transit_corners(from: &Pose, to: &Pose) -> Vec<Pose> {
     let (a, b) = (from.translation.vector, to.translation.vector);
     if a.z >= TRANSIT_HEIGHT || (b - a).xy().norm() < SHORT_HOP {
-        return straight(cx, arm, to, speed, what);
+        return vec![*to];
     }
     let z = TRANSIT_HEIGHT.max(b.z);
     let up = Pose::from_parts(nalgebra::Translation3::new(a.x, a.y, z), from.rotation);
     let over = Pose::from_parts(nalgebra::Translation3::new(b.x, b.y, z), to.rotation);
-    follow(cx, arm, what, |slow| {
+    vec![up, over, *to]
+}
+
+/// Move `arm`'s tool through `corners` (the first where it is now) in straight segments
+/// at `speed`, checked and retimed as one path. A path out of reach with a turn of more
+/// than a quarter is tried once more turning the other way round (a wrist joint at its
+/// limit one way may not be the other: the gripper's way back to the dispenser after
+/// the hip's second strip).
+fn through(
+    cx: &mut Ctx<'_, Robot>,
+    arm: ArmId,
+    corners: &[Pose],
+    speed: f64,
+    what: &str,
+) -> Result<(), Failure> {
+    let Some(first) = corners.first() else {
+        return Ok(());
+    };
+    let build = |turn: Turn| -> Result<Vec<hal::Waypoint>, Failure> {
         let mut path = vec![hal::Waypoint {
             time: Duration::ZERO,
-            pose: from,
+            pose: *first,
         }];
-        for (p, q) in [(from, up), (up, over), (over, to)] {
+        for pair in corners.windows(2) {
             let t0 = path.last().map(|w| w.time).unwrap_or_default();
-            path.extend(segment(&p, &q, t0, straight_time(&p, &q, speed) * slow)?);
+            let secs = turning_time(&pair[0], &pair[1], speed, turn);
+            path.extend(segment_turning(&pair[0], &pair[1], t0, secs, turn)?);
         }
         Ok(path)
-    })
+    };
+    let shortest = build(Turn::Shortest)?;
+    let path = match fit(cx, &[(arm, &shortest)], what) {
+        Err(e) if e.code == "unreachable" => {
+            let other = build(Turn::OtherWay)?;
+            if other == shortest {
+                return Err(e);
+            }
+            let path = fit(cx, &[(arm, &other)], what).map_err(|_| e)?;
+            cx.log(&format!(
+                "{what}: turning the other way round, the shorter turn is out of reach"
+            ));
+            path
+        }
+        other => other?,
+    };
+    command(cx, arm, path)
 }
 
 /// Where `arm`'s motion stands: `None` while it moves, the finished motion (`Done`,

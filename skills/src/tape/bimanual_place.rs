@@ -28,13 +28,13 @@ use hal::{
 };
 use nalgebra::Translation3;
 
-use super::path::{approach_then, retreat};
+use super::path::{Turn, approach_turning, retreat};
 use super::strategy::{DEFAULT_BASELINE_FORCE, DEFAULT_RESIDUAL, Strategy};
 use crate::Robot;
 use crate::fail::{
     self, arm_name, check_literal, in_range, point, positive_force, read, read_opt, vec3,
 };
-use crate::motion::reach::check_path;
+use crate::motion::reach::fit;
 use crate::placement::{Execution, PlanParams, Side, gripper_paths, plan};
 
 /// Node type name in tree files.
@@ -173,10 +173,18 @@ impl BimanualPlace {
                     .collect::<Vec<_>>(),
             );
         }
-        let full = approach_then(&from, &work, &normal, CLEARANCE)?;
-        for ((id, _), path) in ARMS.iter().zip(&full) {
-            check_path(cx.world, *id, path, "placement path")?;
-        }
+        let full = match Self::fit_approach(cx, &from, &work, &normal, Turn::Shortest) {
+            Err(e) if e.code == "unreachable" => {
+                // A wrist at its limit one way round may turn the other way.
+                let other =
+                    Self::fit_approach(cx, &from, &work, &normal, Turn::OtherWay).map_err(|_| e)?;
+                cx.log(
+                    "the held strip turns the other way round: the shorter turn is out of reach",
+                );
+                other
+            }
+            other => other?,
+        };
         let mode = strategy.mode(&normal);
         for ((id, _), path) in ARMS.iter().zip(full) {
             let trajectory = CartesianTrajectory::new(path)
@@ -199,6 +207,23 @@ impl BimanualPlace {
             normal,
             min_coverage,
         })
+    }
+
+    /// Both arms' approach-then-work paths, turning as `turn` says, checked and retimed.
+    fn fit_approach(
+        cx: &mut Ctx<'_, Robot>,
+        from: &[Pose],
+        work: &[Vec<Waypoint>],
+        normal: &Vec3,
+        turn: Turn,
+    ) -> Result<Vec<Vec<Waypoint>>, Failure> {
+        let full = approach_turning(from, work, normal, CLEARANCE, turn)?;
+        let arms: Vec<(ArmId, &[Waypoint])> = ARMS
+            .iter()
+            .zip(&full)
+            .map(|((id, _), p)| (*id, p.as_slice()))
+            .collect();
+        fit(cx, &arms, "placement path")
     }
 
     /// Both arms' progress: `Some(true)` when both are done, a failure if either stopped.

@@ -48,6 +48,57 @@ pub(crate) fn segment(
         .collect())
 }
 
+/// Whether a tool turning from `a` to `b` goes the other way round under `turn`.
+fn long_way(a: &Pose, b: &Pose, turn: Turn) -> bool {
+    turn == Turn::OtherWay && a.rotation.angle_to(&b.rotation) > QUARTER_TURN
+}
+
+/// [`straight_time`], for the turn `turn` makes of it.
+pub(crate) fn turning_time(a: &Pose, b: &Pose, speed: f64, turn: Turn) -> f64 {
+    let t = straight_time(a, b, speed);
+    if long_way(a, b, turn) {
+        let angle = std::f64::consts::TAU - a.rotation.angle_to(&b.rotation);
+        t.max(angle / TURN_RATE)
+    } else {
+        t
+    }
+}
+
+/// [`segment`], turning as `turn` says.
+pub(crate) fn segment_turning(
+    from: &Pose,
+    to: &Pose,
+    t0: Duration,
+    seconds: f64,
+    turn: Turn,
+) -> Result<Vec<Waypoint>, Failure> {
+    if long_way(from, to, turn) {
+        Ok(segment_other_way(from, to, t0, seconds))
+    } else {
+        segment(from, to, t0, seconds)
+    }
+}
+
+/// [`segment`], but turning the other way round from `from`'s orientation to `to`'s
+/// (by 2π − θ about the opposite axis, θ the smaller turn).
+fn segment_other_way(from: &Pose, to: &Pose, t0: Duration, seconds: f64) -> Vec<Waypoint> {
+    let samples = (seconds / SAMPLE.as_secs_f64()).ceil().max(1.0) as u32;
+    let rel = to.rotation * from.rotation.inverse();
+    let (axis, angle) = rel.axis_angle().unwrap_or((Vec3::z_axis(), 0.0));
+    let long = angle - std::f64::consts::TAU;
+    (1..=samples)
+        .map(|i| {
+            let s = f64::from(i) / f64::from(samples);
+            let p = from.translation.vector.lerp(&to.translation.vector, s);
+            let r = nalgebra::UnitQuaternion::from_axis_angle(&axis, long * s) * from.rotation;
+            Waypoint {
+                time: t0 + SAMPLE * i,
+                pose: Pose::from_parts(p.into(), r),
+            }
+        })
+        .collect()
+}
+
 /// Several arms' approach-then-work paths on one time line.
 ///
 /// Each arm travels from where its tool is (`from`) to `clearance` above the first pose of
@@ -61,6 +112,33 @@ pub(crate) fn approach_then(
     work: &[Vec<Waypoint>],
     up: &Vec3,
     clearance: f64,
+) -> Result<Vec<Vec<Waypoint>>, Failure> {
+    approach_turning(from, work, up, clearance, Turn::Shortest)
+}
+
+/// Which way round a travelling tool turns to its new orientation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Turn {
+    /// The smaller turn (at most a half turn).
+    Shortest,
+    /// Tools turning more than a quarter turn go the other way round. Near a half turn
+    /// both ways are about as long, but one may run a wrist joint into its limit where
+    /// the other does not (the hip's second strip: the held strip turned half round
+    /// with the gripper's joint 6 already 1.1 rad from centre). Every such tool turns
+    /// the same sense, so a strip held between two keeps from twisting.
+    OtherWay,
+}
+
+/// Tools turning by more than this, rad, turn the other way round under [`Turn::OtherWay`].
+const QUARTER_TURN: f64 = std::f64::consts::FRAC_PI_2;
+
+/// [`approach_then`], the travel turning each tool as `turn` says.
+pub(crate) fn approach_turning(
+    from: &[Pose],
+    work: &[Vec<Waypoint>],
+    up: &Vec3,
+    clearance: f64,
+    turn: Turn,
 ) -> Result<Vec<Vec<Waypoint>>, Failure> {
     let lift = |p: &Pose| {
         let mut q = *p;
@@ -92,7 +170,7 @@ pub(crate) fn approach_then(
     let travel = raised
         .iter()
         .zip(&firsts)
-        .map(|(a, f)| straight_time(a, &lift(f), TRAVEL_SPEED))
+        .map(|(a, f)| turning_time(a, &lift(f), TRAVEL_SPEED, turn))
         .fold(0.0, f64::max);
     let descent = firsts
         .iter()
@@ -108,7 +186,7 @@ pub(crate) fn approach_then(
             path.extend(segment(a, r, Duration::ZERO, climb)?);
         }
         let t0 = path.last().map(|w| w.time).unwrap_or_default();
-        path.extend(segment(r, &lift(f), t0, travel)?);
+        path.extend(segment_turning(r, &lift(f), t0, travel, turn)?);
         let t1 = path.last().map(|w| w.time).unwrap_or_default();
         path.extend(segment(&lift(f), f, t1, descent)?);
         let t2 = path.last().map(|w| w.time).unwrap_or_default();
@@ -239,5 +317,62 @@ mod tests {
                 w.pose.translation.z
             );
         }
+    }
+
+    #[test]
+    fn the_other_way_round_ends_where_the_shorter_turn_does_turning_the_opposite_sense() {
+        use nalgebra::UnitQuaternion;
+        let a = Pose::from_parts(
+            nalgebra::Translation3::new(0.4, 0.0, 0.2),
+            UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0),
+        );
+        // A 150° turn about the vertical, and a move.
+        let turn = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), 150f64.to_radians());
+        let b = Pose::from_parts(
+            nalgebra::Translation3::new(0.5, 0.1, 0.2),
+            turn * a.rotation,
+        );
+        let secs = turning_time(&a, &b, 0.05, Turn::OtherWay);
+        assert!(
+            secs >= 210f64.to_radians() / TURN_RATE - 1e-9,
+            "the longer turn takes its time: {secs}"
+        );
+        let long = segment_turning(&a, &b, Duration::ZERO, secs, Turn::OtherWay).unwrap();
+        let short = segment_turning(&a, &b, Duration::ZERO, secs, Turn::Shortest).unwrap();
+        let (l, s) = (long.last().unwrap().pose, short.last().unwrap().pose);
+        assert!(
+            s.rotation.angle_to(&l.rotation) < 1e-9,
+            "both turns end at one orientation"
+        );
+        assert!(l.rotation.angle_to(&b.rotation) < 1e-9);
+        assert!((l.translation.vector - b.translation.vector).norm() < 1e-12);
+        assert_eq!(long.len(), short.len());
+        // Half way, one has turned +75° about z and the other −105°.
+        let yaw = |p: &Pose| {
+            (p.rotation * a.rotation.inverse())
+                .scaled_axis()
+                .z
+                .to_degrees()
+        };
+        let mid = long.len() / 2;
+        assert!(
+            (yaw(&short[mid - 1].pose) - 75.0).abs() < 2.0,
+            "{}",
+            yaw(&short[mid - 1].pose)
+        );
+        assert!(
+            (yaw(&long[mid - 1].pose) + 105.0).abs() < 2.0,
+            "{}",
+            yaw(&long[mid - 1].pose)
+        );
+        // Under a quarter turn nothing changes.
+        let small = Pose::from_parts(
+            b.translation,
+            UnitQuaternion::from_axis_angle(&Vec3::z_axis(), 0.5) * a.rotation,
+        );
+        assert_eq!(
+            segment_turning(&a, &small, Duration::ZERO, 1.0, Turn::OtherWay).unwrap(),
+            segment(&a, &small, Duration::ZERO, 1.0).unwrap()
+        );
     }
 }

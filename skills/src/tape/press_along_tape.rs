@@ -27,7 +27,7 @@ use crate::fail::{
     self, arm_id, arm_name, check_literal, point, positive_force, read, read_opt, slow_speed,
 };
 use crate::motion::move_to::{IMPEDANCE_STIFFNESS, impedance_mode};
-use crate::motion::reach::check_path;
+use crate::motion::reach::fit;
 use crate::placement::{PlanParams, plan};
 
 /// Node type name in tree files.
@@ -189,7 +189,9 @@ impl PressAlongTape {
         let path = approach_then(&[from], &[work], &start_normal, CLEARANCE)?
             .pop()
             .unwrap_or_default();
-        check_path(cx.world, id, &path, "pressing pass")?;
+        let path = fit(cx, &[(id, &path)], "pressing pass")?
+            .pop()
+            .unwrap_or_default();
         let trajectory = CartesianTrajectory::new(path)
             .map_err(|e| Failure::new("trajectory", e.to_string()))?;
         cx.world
