@@ -146,12 +146,8 @@ fn placement(args: &PlacementArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
     let bar = progress_bar(plan.len() as u64, args.quiet, "trials");
     let records = run_trials(&plan.specs(), jobs, || bar.inc(1), placement_trial);
     bar.finish_and_clear();
-    let records = match records {
-        Ok(r) => r,
-        Err(e) => {
-            writeln!(io.err, "error: cannot start {jobs} worker threads: {e}")?;
-            return Ok(Exit::Failure);
-        }
+    let Some(records) = workers_ran(io, jobs, records)? else {
+        return Ok(Exit::Failure);
     };
     let cells = cells(&plan, &records);
     write_report(io.out, &plan, &cells)?;
@@ -200,6 +196,22 @@ pub(super) fn save(
     }
     writeln!(io.out, "written: {} {}", csv.display(), svg.display())?;
     Ok(None)
+}
+
+/// The trials' records, or `None` once it is said on stderr that the `jobs` worker
+/// threads would not start.
+pub(super) fn workers_ran<T>(
+    io: &mut Io<'_>,
+    jobs: usize,
+    records: Result<Vec<T>, rayon::ThreadPoolBuildError>,
+) -> std::io::Result<Option<Vec<T>>> {
+    match records {
+        Ok(r) => Ok(Some(r)),
+        Err(e) => {
+            writeln!(io.err, "error: cannot start {jobs} worker threads: {e}")?;
+            Ok(None)
+        }
+    }
 }
 
 /// Worker threads: `--jobs`, or one per CPU.

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use clap::builder::RangedU64ValueParser;
 
-use super::eval::{duplicate, jobs, progress_bar, save};
+use super::eval::{duplicate, jobs, progress_bar, save, workers_ran};
 use super::{Exit, Io};
 use crate::CliError;
 use crate::catalog::{self, Catalog, Procedure};
@@ -130,12 +130,8 @@ pub(super) fn stress(args: &StressArgs, io: &mut Io<'_>) -> Result<Exit, CliErro
     );
     let wall = started.elapsed();
     bar.finish_and_clear();
-    let records = match records {
-        Ok(r) => r,
-        Err(e) => {
-            writeln!(io.err, "error: cannot start {jobs} worker threads: {e}")?;
-            return Ok(Exit::Failure);
-        }
+    let Some(records) = workers_ran(io, jobs, records)? else {
+        return Ok(Exit::Failure);
     };
     let summary = summarise(&ids, &records);
     let batch = Batch {

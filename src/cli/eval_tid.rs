@@ -7,7 +7,7 @@ use std::time::Duration;
 use clap::builder::RangedU64ValueParser;
 use skills::detach::scratch::PolicyKind;
 
-use super::eval::{duplicate, jobs, progress_bar, save};
+use super::eval::{duplicate, jobs, progress_bar, save, workers_ran};
 use super::{Exit, Io};
 use crate::CliError;
 use crate::tid::TidScenario;
@@ -155,12 +155,8 @@ pub(super) fn tid(args: &TidArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
     let bar = progress_bar(total, args.quiet, "trials");
     let records = run_tid(&plan, &settings, jobs, || bar.inc(1));
     bar.finish_and_clear();
-    let records = match records {
-        Ok(r) => r,
-        Err(e) => {
-            writeln!(io.err, "error: cannot start {jobs} worker threads: {e}")?;
-            return Ok(Exit::Failure);
-        }
+    let Some(records) = workers_ran(io, jobs, records)? else {
+        return Ok(Exit::Failure);
     };
     let cells = tid_cells(&plan, &records);
     write_tid_report(io.out, &plan, &cells)?;
