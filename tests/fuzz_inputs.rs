@@ -18,25 +18,12 @@ use sim_hal::anatomy::load_mesh;
 
 #[path = "support/fuzz.rs"]
 mod fuzz_harness;
-use fuzz_harness::{Edit, cases, fuzz};
+use fuzz_harness::{Edit, cases, edits, fuzz};
 
 /// [`fuzz_harness::mutate`] of seeds held as owned bytes.
 fn mutate(seeds: &[Vec<u8>], base: usize, edits: &[Edit], tokens: &[&[u8]]) -> Vec<u8> {
     let seeds: Vec<&[u8]> = seeds.iter().map(Vec::as_slice).collect();
     fuzz_harness::mutate(&seeds, base, edits, tokens)
-}
-
-fn edits(max: usize) -> impl Strategy<Value = Vec<Edit>> {
-    proptest::collection::vec(
-        (
-            any::<u8>(),
-            any::<usize>(),
-            any::<usize>(),
-            any::<u8>(),
-            any::<usize>(),
-        ),
-        1..max,
-    )
 }
 
 fn read(path: &str) -> Vec<u8> {

@@ -17,7 +17,7 @@ use proptest::prelude::*;
 
 #[path = "../../tests/support/fuzz.rs"]
 mod fuzz_harness;
-use fuzz_harness::{Edit, fuzz};
+use fuzz_harness::{Edit, edits, fuzz};
 
 /// Cases of a target: `default`, or `FUZZ_CASES` when it is set.
 fn cases(default: u32) -> u32 {
@@ -135,19 +135,6 @@ fn seeds() -> Vec<&'static [u8]> {
     SEED_FILES.iter().map(|s| s.as_bytes()).collect()
 }
 
-fn edits() -> impl Strategy<Value = Vec<Edit>> {
-    proptest::collection::vec(
-        (
-            any::<u8>(),
-            any::<usize>(),
-            any::<usize>(),
-            any::<u8>(),
-            any::<usize>(),
-        ),
-        1..8,
-    )
-}
-
 #[test]
 fn arbitrary_bytes_never_panic() {
     fuzz(
@@ -181,7 +168,7 @@ fn mutated_valid_files_never_panic() {
     fuzz(
         "tree loader, mutated tree files",
         cases(2000),
-        (0..SEED_FILES.len(), edits()),
+        (0..SEED_FILES.len(), edits(8)),
         |(base, e)| {
             check(&mutate(&s, base, &e));
         },

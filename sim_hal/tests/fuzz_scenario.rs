@@ -13,7 +13,7 @@ use sim_hal::{Scenario, Sim};
 
 #[path = "../../tests/support/fuzz.rs"]
 mod fuzz_harness;
-use fuzz_harness::{Edit, cases, fuzz};
+use fuzz_harness::{Edit, cases, edits, fuzz};
 
 const SEEDS: &[&str] = &[
     include_str!("../../trees/scenarios/leg_dressing.ron"),
@@ -93,19 +93,6 @@ fn mutate(base: usize, edits: &[Edit]) -> Vec<u8> {
     fuzz_harness::mutate(&seeds, base, edits, &tokens)
 }
 
-fn edits() -> impl Strategy<Value = Vec<Edit>> {
-    proptest::collection::vec(
-        (
-            any::<u8>(),
-            any::<usize>(),
-            any::<usize>(),
-            any::<u8>(),
-            any::<usize>(),
-        ),
-        1..8,
-    )
-}
-
 fn parse(bytes: &[u8]) -> Option<Scenario> {
     let text = String::from_utf8_lossy(bytes);
     match Scenario::parse("s.ron", &text) {
@@ -134,7 +121,7 @@ fn mutated_scenarios_never_panic_the_parser() {
     fuzz(
         "scenario parser, mutated scenarios",
         cases(2000, 1),
-        (0..SEEDS.len(), edits()),
+        (0..SEEDS.len(), edits(8)),
         |(base, e)| {
             parse(&mutate(base, &e));
         },
@@ -410,7 +397,7 @@ fn mutated_scenarios_that_parse_build_a_world_or_an_error() {
     fuzz(
         "Sim::new, mutated scenarios that parse",
         cases(24, 10),
-        (0..SEEDS.len(), edits()),
+        (0..SEEDS.len(), edits(8)),
         |(base, e)| {
             build(&mutate(base, &e));
         },

@@ -50,6 +50,20 @@ where
 /// One edit: (operation, position, length, byte, another seed).
 pub type Edit = (u8, usize, usize, u8, usize);
 
+/// Between 1 and `max − 1` random edits for [`mutate`].
+pub fn edits(max: usize) -> impl Strategy<Value = Vec<Edit>> {
+    proptest::collection::vec(
+        (
+            proptest::prelude::any::<u8>(),
+            proptest::prelude::any::<usize>(),
+            proptest::prelude::any::<usize>(),
+            proptest::prelude::any::<u8>(),
+            proptest::prelude::any::<usize>(),
+        ),
+        1..max,
+    )
+}
+
 /// Edits of a file: delete, duplicate or overwrite a span, flip a bit, insert a token, cut
 /// it short, or splice in part of another seed.
 pub fn mutate(seeds: &[&[u8]], base: usize, edits: &[Edit], tokens: &[&[u8]]) -> Vec<u8> {
