@@ -21,6 +21,9 @@ pub enum Error {
     /// The procedure catalog is invalid, located.
     #[error("{0}")]
     Catalog(#[from] crate::catalog::CatalogError),
+    /// No catalog was given and none was found where one is looked for.
+    #[error("{0}")]
+    CatalogNotFound(#[from] crate::catalog::CatalogNotFound),
     /// A procedure's parameters do not fit its tree.
     #[error("{0}")]
     Procedure(#[from] crate::catalog::ApplyError),

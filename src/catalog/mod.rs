@@ -21,6 +21,7 @@
 //! ```
 
 mod error;
+mod find;
 mod locate;
 mod parameters;
 mod procedure;
@@ -30,6 +31,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use error::CatalogError;
+pub use find::{CATALOG_VAR, CatalogNotFound, find};
 use locate::locate;
 pub use parameters::{Parameters, Pattern};
 pub use procedure::{ApplyError, Procedure};
@@ -37,7 +39,8 @@ pub use procedure::{ApplyError, Procedure};
 /// Largest catalog file read, bytes: a catalog is a page of text.
 pub const MAX_CATALOG_BYTES: u64 = 4 << 20;
 
-/// Where the catalog is, from the working directory (the repository's root).
+/// Where the catalog is below a folder that holds `trees/` (the repository's root, or
+/// an installed share folder): see [`find`].
 pub const DEFAULT_PATH: &str = "trees/procedures.ron";
 
 /// The catalog file, as written (`Catalog(procedures: [..])`).
@@ -57,6 +60,11 @@ pub struct Catalog {
 }
 
 impl Catalog {
+    /// Read and check the catalog `explicit` names, else the one [`find`] finds.
+    pub fn open(explicit: Option<&Path>) -> Result<Catalog, crate::Error> {
+        Ok(Catalog::load(&find(explicit)?)?)
+    }
+
     /// Read and check a catalog file.
     pub fn load(path: &Path) -> Result<Catalog, CatalogError> {
         let name = path.display().to_string();

@@ -2,16 +2,17 @@
 
 use std::path::PathBuf;
 
-use crate::catalog::{self, Catalog, Pattern, Procedure};
+use crate::catalog::{Catalog, Pattern, Procedure};
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Format, Io};
 
 /// Arguments of `redress procedures`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The procedure catalog.
-    #[arg(long, value_name = "FILE", default_value = catalog::DEFAULT_PATH)]
-    catalog: PathBuf,
+    /// The procedure catalog [default: $REDRESS_CATALOG, else trees/procedures.ron here,
+    /// beside the binary or where it was built]
+    #[arg(long, value_name = "FILE")]
+    catalog: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
@@ -32,7 +33,7 @@ fn dressing(p: &Procedure) -> String {
 }
 
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
-    let c = Catalog::load(&args.catalog)?;
+    let c = Catalog::open(args.catalog.as_deref())?;
     if args.format == Format::Json {
         serde_json::to_writer_pretty(&mut *io.out, &c.procedures)?;
         writeln!(io.out)?;

@@ -9,7 +9,7 @@ use bt_core::duration::parse_duration;
 use hal_drivers::config::{Backend, HalConfig};
 use sim_hal::{Scenario, Site};
 
-use crate::catalog::{self, Catalog, Procedure};
+use crate::catalog::{Catalog, Procedure};
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Io};
 use crate::cli::site_arg::SiteArg;
@@ -23,9 +23,10 @@ use crate::run::{Finish, LoadedTree, Recording, Run, Settings, Telemetry, World}
 pub struct Args {
     /// A procedure's id from the catalog (`redress procedures`), or a tree file.
     target: String,
-    /// The procedure catalog that ids are looked up in.
-    #[arg(long, value_name = "FILE", default_value = catalog::DEFAULT_PATH)]
-    catalog: PathBuf,
+    /// The procedure catalog that ids are looked up in [default: $REDRESS_CATALOG, else
+    /// trees/procedures.ron here, beside the binary or where it was built]
+    #[arg(long, value_name = "FILE")]
+    catalog: Option<PathBuf>,
     /// Tree to run (default: the file's main).
     #[arg(long, value_name = "NAME")]
     tree: Option<String>,
@@ -92,7 +93,7 @@ impl Args {
         if path.is_file() || self.target.ends_with(".ron") || self.target.contains('/') {
             return Ok(Target::File(path.to_path_buf()));
         }
-        let catalog = Catalog::load(&self.catalog)?;
+        let catalog = Catalog::open(self.catalog.as_deref())?;
         match catalog.find(&self.target) {
             Some(p) => {
                 if self.site.is_some() {
@@ -112,7 +113,7 @@ impl Args {
                 Err(CliError::Usage(format!(
                     "`{}` is neither a tree file nor a procedure of {}{near}; its procedures: {}",
                     self.target,
-                    self.catalog.display(),
+                    catalog.path.display(),
                     ids.join(", ")
                 )))
             }

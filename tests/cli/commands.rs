@@ -623,3 +623,34 @@ fn plan_rejects_bad_input_with_exit_2() {
     assert_eq!(code(&o), 1, "along the normal: no plan\n{}", all(&o));
     assert!(stdout(&o).contains("no plan:"), "{}", all(&o));
 }
+
+#[test]
+fn the_catalog_is_found_from_any_working_directory_and_a_named_missing_one_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let exe = env!("CARGO_BIN_EXE_redress");
+    let o = std::process::Command::new(exe)
+        .arg("procedures")
+        .current_dir(d.path())
+        .env_remove("REDRESS_CATALOG")
+        .output()
+        .expect("runs");
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    assert!(stdout(&o).contains("redress run leg"), "{}", all(&o));
+
+    let missing = d.path().join("elsewhere.ron");
+    let o = std::process::Command::new(exe)
+        .args(["run", "leg"])
+        .current_dir(d.path())
+        .env("REDRESS_CATALOG", &missing)
+        .output()
+        .expect("runs");
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(
+        all(&o).contains(&format!(
+            "REDRESS_CATALOG names the procedure catalog {}, which is not a file",
+            missing.display()
+        )),
+        "{}",
+        all(&o)
+    );
+}

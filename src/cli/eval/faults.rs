@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use crate::catalog::{self, Catalog};
+use crate::catalog::Catalog;
 use crate::cli::batch::{chosen_procedures, jobs, progress_bar, workers_ran};
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Io};
@@ -18,9 +18,10 @@ use crate::output_file::{write_file, write_json};
 /// Arguments of `redress eval faults`.
 #[derive(Debug, clap::Args)]
 pub struct FaultsArgs {
-    /// The procedure catalog.
-    #[arg(long, value_name = "FILE", default_value = catalog::DEFAULT_PATH)]
-    catalog: PathBuf,
+    /// The procedure catalog [default: $REDRESS_CATALOG, else trees/procedures.ron here,
+    /// beside the binary or where it was built]
+    #[arg(long, value_name = "FILE")]
+    catalog: Option<PathBuf>,
     /// Procedures (catalog ids), comma-separated: the table's columns [default: all].
     #[arg(long, value_delimiter = ',', value_name = "ID,..")]
     procedures: Vec<String>,
@@ -55,7 +56,7 @@ pub struct FaultsArgs {
 }
 
 pub(super) fn faults(args: &FaultsArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
-    let c = Catalog::load(&args.catalog)?;
+    let c = Catalog::open(args.catalog.as_deref())?;
     let (procedure_ids, fault_ids) = match &args.case {
         Some(case) => match case.split_once('/') {
             Some((p, f)) => (vec![p.to_string()], vec![f.to_string()]),

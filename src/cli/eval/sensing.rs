@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::builder::RangedU64ValueParser;
 
-use crate::catalog::{self, Catalog};
+use crate::catalog::Catalog;
 use crate::cli::batch::{chosen_procedures, jobs, progress_bar, workers_ran};
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Io};
@@ -17,9 +17,10 @@ use crate::output_file::write_file;
 /// Arguments of `redress eval sensing`.
 #[derive(Debug, clap::Args)]
 pub(super) struct SensingArgs {
-    /// The procedure catalog.
-    #[arg(long, value_name = "FILE", default_value = catalog::DEFAULT_PATH)]
-    catalog: PathBuf,
+    /// The procedure catalog [default: $REDRESS_CATALOG, else trees/procedures.ron here,
+    /// beside the binary or where it was built]
+    #[arg(long, value_name = "FILE")]
+    catalog: Option<PathBuf>,
     /// Procedures (catalog ids), comma-separated [default: all].
     #[arg(long, value_delimiter = ',', value_name = "ID,..")]
     procedures: Vec<String>,
@@ -41,7 +42,7 @@ pub(super) struct SensingArgs {
 }
 
 pub(super) fn sensing(args: &SensingArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
-    let c = Catalog::load(&args.catalog)?;
+    let c = Catalog::open(args.catalog.as_deref())?;
     let procedures = chosen_procedures(&c, &args.procedures).map_err(CliError::Usage)?;
     let ids: Vec<String> = procedures.iter().map(|p| p.id.clone()).collect();
     if let Err(e) = std::fs::create_dir_all(&args.out) {

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use clap::builder::RangedU64ValueParser;
 
-use crate::catalog::{self, Catalog};
+use crate::catalog::Catalog;
 use crate::cli::batch::{chosen_procedures, jobs, progress_bar, save, workers_ran};
 use crate::cli::error::CliError;
 use crate::cli::eval::gate::GateArgs;
@@ -35,9 +35,10 @@ pub(super) struct StressArgs {
     /// Procedures (catalog ids), comma-separated [default: all, in the catalog's order].
     #[arg(long, value_delimiter = ',', value_name = "ID,..")]
     procedures: Vec<String>,
-    /// The procedure catalog.
-    #[arg(long, value_name = "FILE", default_value = catalog::DEFAULT_PATH)]
-    catalog: PathBuf,
+    /// The procedure catalog [default: $REDRESS_CATALOG, else trees/procedures.ron here,
+    /// beside the binary or where it was built]
+    #[arg(long, value_name = "FILE")]
+    catalog: Option<PathBuf>,
     /// Master seed: trial i's world and parameters are drawn from it and i alone.
     #[arg(long, value_name = "S", default_value_t = 0)]
     seed: u64,
@@ -67,7 +68,7 @@ pub(super) struct StressArgs {
 }
 
 pub(super) fn stress(args: &StressArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
-    let c = Catalog::load(&args.catalog)?;
+    let c = Catalog::open(args.catalog.as_deref())?;
     let procedures = match chosen_procedures(&c, &args.procedures) {
         Ok(p) => p,
         Err(e) => {
