@@ -654,3 +654,57 @@ fn the_catalog_is_found_from_any_working_directory_and_a_named_missing_one_is_re
         all(&o)
     );
 }
+
+/// The shipped Foxglove layout plots and lists only what a recording holds: every topic
+/// (and every plotted field of `/forces`) it names is written by `redress run`.
+#[test]
+fn the_foxglove_layout_names_only_topics_and_fields_a_recording_holds() {
+    let layout: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string("trees/foxglove/redress_layout.json").expect("shipped"),
+    )
+    .expect("the layout is JSON");
+    let d = tempfile::tempdir().unwrap();
+    let file = d.path().join("hello.mcap");
+    let o = redress(&[
+        "run",
+        "trees/examples/hello.ron",
+        "--record",
+        file.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let rec = redress::record::read::read(&file).expect("the recording reads");
+    let topics: Vec<&str> = rec.channels.values().map(String::as_str).collect();
+    let forces = rec.on("/forces").next().expect("forces are sampled").json();
+    let mut named = Vec::new();
+    for (id, panel) in layout["configById"].as_object().expect("panels") {
+        for t in panel["topics"]
+            .as_object()
+            .into_iter()
+            .flat_map(|m| m.keys())
+        {
+            named.push((id.clone(), t.clone(), None));
+        }
+        if let Some(t) = panel["topicPath"].as_str() {
+            named.push((id.clone(), t.to_string(), None));
+        }
+        for p in panel["paths"].as_array().into_iter().flatten() {
+            let v = p["value"].as_str().expect("a message path");
+            let (t, field) = v.split_once('.').expect("topic.field");
+            named.push((id.clone(), t.to_string(), Some(field.to_string())));
+        }
+    }
+    assert!(named.len() >= 10, "{named:?}");
+    for (panel, topic, field) in named {
+        assert!(
+            topics.contains(&topic.as_str()),
+            "{panel}: {topic} not in {topics:?}"
+        );
+        if let (Some(f), "/forces") = (&field, topic.as_str()) {
+            assert!(
+                forces.get(f).is_some(),
+                "{panel}: /forces has no `{f}`: {forces}"
+            );
+        }
+    }
+}
