@@ -26,6 +26,10 @@ pub enum PortType {
     Duration,
     /// A list of numbers, written `[0.1, 0.2, 0.3]`.
     FloatList,
+    /// A file path, written as a string; a tree file's literal is resolved against the
+    /// file's directory when the tree is loaded (and must name a file). Carried as a
+    /// [`Value::Str`].
+    Path,
     /// A value of a type defined outside bt_core (e.g. a pose); never a literal.
     Custom(&'static str),
 }
@@ -40,6 +44,7 @@ impl fmt::Display for PortType {
             PortType::Str => f.write_str("string"),
             PortType::Duration => f.write_str("duration"),
             PortType::FloatList => f.write_str("list of floats"),
+            PortType::Path => f.write_str("path"),
             PortType::Custom(name) => f.write_str(name),
         }
     }
@@ -48,7 +53,12 @@ impl fmt::Display for PortType {
 impl PortType {
     /// Whether a value of type `other` may be stored where `self` is expected.
     pub fn accepts(self, other: PortType) -> bool {
-        self == PortType::Any || other == PortType::Any || self == other
+        // A path travels as a string: a path port takes any string written at run time.
+        let path = matches!(
+            (self, other),
+            (PortType::Path, PortType::Str) | (PortType::Str, PortType::Path)
+        );
+        self == PortType::Any || other == PortType::Any || self == other || path
     }
 }
 
@@ -210,6 +220,19 @@ port_value!(Arc<str>, Str, s => s.clone(), x => x);
 port_value!(String, Str, s => s.to_string(), x => x.into());
 port_value!(Arc<[f64]>, FloatList, l => l.clone(), x => x);
 port_value!(Vec<f64>, FloatList, l => l.to_vec(), x => x.into());
+
+impl PortValue for std::path::PathBuf {
+    const TYPE: PortType = PortType::Path;
+    fn from_value(v: &Value) -> Option<Self> {
+        match v {
+            Value::Str(s) => Some(std::path::PathBuf::from(&**s)),
+            _ => None,
+        }
+    }
+    fn into_value(self) -> Value {
+        Value::Str(self.to_string_lossy().into())
+    }
+}
 
 impl PortValue for Value {
     const TYPE: PortType = PortType::Any;

@@ -12,6 +12,11 @@ pub(crate) struct Accepts {
 }
 
 impl Accepts {
+    /// Whether it refuses anything of the port's type (a range or choices).
+    pub fn restricts(&self) -> bool {
+        self.range.is_some() || !self.choices.is_empty()
+    }
+
     /// Why port `name` refuses `v`, or `None` when it accepts it.
     pub fn refusal(&self, name: &str, v: &Value) -> Option<String> {
         if let Some(why) = self.range.and_then(|r| r.refusal(v, self.unit)) {

@@ -5,6 +5,7 @@ use std::marker::PhantomData;
 use thiserror::Error;
 
 use super::accepts::Accepts;
+use super::declared::accepts_of;
 use super::handle::{Input, Output, Source};
 use crate::blackboard::SlotId;
 use crate::manifest::{NodeManifest, PortDirection, PortSpec};
@@ -85,17 +86,16 @@ impl PortBindings<'_> {
     /// An input port handle; a literal outside the port's range or choices is refused.
     pub fn input<T: PortValue>(&self, name: &str) -> Result<Input<T>, BuildError> {
         let (spec, b) = self.binding(name, T::TYPE, &[PortDirection::In, PortDirection::InOut])?;
-        let accepts = accepts(spec);
+        let accepts = accepts_of(spec);
         let source = match b {
             Binding::Literal(v) => Source::Literal(literal_as::<T>(spec.name, &accepts, v)?),
             Binding::Slot(s) => Source::Slot(*s),
             Binding::Unset => Source::Unset,
         };
-        let checked = accepts.range.is_some() || !accepts.choices.is_empty();
         Ok(Input {
             name: spec.name,
             source,
-            accepts: checked.then(|| Box::new(accepts)),
+            accepts: accepts.restricts().then(|| Box::new(accepts)),
         })
     }
 
@@ -133,21 +133,13 @@ impl PortBindings<'_> {
     pub fn literal<T: PortValue>(&self, name: &str) -> Result<Option<T>, BuildError> {
         let (spec, b) = self.binding(name, T::TYPE, &[PortDirection::In])?;
         match b {
-            Binding::Literal(v) => literal_as::<T>(spec.name, &accepts(spec), v).map(Some),
+            Binding::Literal(v) => literal_as::<T>(spec.name, &accepts_of(spec), v).map(Some),
             Binding::Slot(_) => Err(BuildError::node(format!(
                 "port '{}' must be a literal value, not a blackboard key",
                 spec.name
             ))),
             Binding::Unset => Ok(None),
         }
-    }
-}
-
-fn accepts(spec: &PortSpec) -> Accepts {
-    Accepts {
-        unit: spec.unit,
-        range: spec.range,
-        choices: spec.choices,
     }
 }
 

@@ -9,14 +9,16 @@
 mod accepts;
 mod bindings;
 mod declare;
+mod declared;
 mod handle;
 mod range;
 
-pub(crate) use accepts::either;
+pub(crate) use accepts::{Accepts, either};
 pub(crate) use bindings::Binding;
 pub use bindings::{BuildError, PortBindings};
 #[doc(hidden)]
 pub use declare::default_value;
+pub(crate) use declared::accepts_of;
 pub(crate) use handle::Source;
 pub use handle::{InOut, Input, Output};
 pub use range::Range;

@@ -14,6 +14,8 @@ use super::source::{FileId, Sources};
 pub trait SourceProvider {
     /// The bytes of a file.
     fn read(&self, path: &Path) -> io::Result<Vec<u8>>;
+    /// Whether a file a tree names (a path port's file, its world) is there, as a file.
+    fn is_file(&self, path: &Path) -> bool;
 }
 
 /// Reads files from disk.
@@ -43,12 +45,18 @@ impl SourceProvider for FsProvider {
         }
         std::fs::read(path)
     }
+
+    fn is_file(&self, path: &Path) -> bool {
+        path.is_file()
+    }
 }
 
 /// Serves files from a map; paths are normalised the way includes are.
 #[derive(Default)]
 pub struct MemoryProvider {
     files: HashMap<PathBuf, Vec<u8>>,
+    /// Whether the files paths name are looked for on disk too (a tree given as text).
+    disk_paths: bool,
 }
 
 impl MemoryProvider {
@@ -61,6 +69,12 @@ impl MemoryProvider {
         self.files.insert(normalize(path.as_ref()), bytes.into());
         self
     }
+    /// Look for the files a tree's paths name (models, worlds) on disk as well: for a
+    /// tree given as text, whose includes are in memory but whose models are files.
+    pub fn with_paths_on_disk(mut self) -> Self {
+        self.disk_paths = true;
+        self
+    }
 }
 
 impl SourceProvider for MemoryProvider {
@@ -69,6 +83,10 @@ impl SourceProvider for MemoryProvider {
             .get(&normalize(path))
             .cloned()
             .ok_or_else(|| io::Error::new(io::ErrorKind::NotFound, "no such file"))
+    }
+
+    fn is_file(&self, path: &Path) -> bool {
+        self.files.contains_key(&normalize(path)) || (self.disk_paths && path.is_file())
     }
 }
 

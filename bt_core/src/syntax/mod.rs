@@ -11,7 +11,8 @@ pub mod source;
 pub mod suggest;
 
 use std::collections::{HashMap, HashSet};
-use std::path::Path;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
@@ -21,7 +22,7 @@ pub use source::{FileId, Sources};
 
 use crate::registry::Registry;
 use crate::tree::Tree;
-use compile::{Compiler, referenced_trees};
+use compile::{Compiler, referenced_trees, unused_ports};
 use model::TreeDecl;
 
 /// Everything the loader found in a file and its includes.
@@ -35,6 +36,21 @@ pub struct Report {
     pub trees: Vec<(String, String)>,
     /// The root file's `main`, if any.
     pub main: Option<String>,
+    /// The world the root file names (`world: ".."`), if any (boxed: a load error carries
+    /// the report, and most files name none).
+    pub world: Option<Box<WorldFile>>,
+}
+
+/// The world a tree file is meant to run in: a scenario file, named relative to the tree
+/// file and resolved against its directory.
+#[derive(Clone, Debug)]
+pub struct WorldFile {
+    /// The scenario file (the tree file's directory joined with what the file says).
+    pub path: PathBuf,
+    /// The file that names it.
+    pub file: FileId,
+    /// Where it names it.
+    pub span: Range<usize>,
 }
 
 impl Report {
@@ -110,13 +126,14 @@ pub fn load_file<W: ?Sized>(
     load(registry, &FsProvider, path.as_ref(), None)
 }
 
-/// Load a tree from text (includes are not available); `name` is used in messages.
+/// Load a tree from text (includes are not available); `name` is used in messages, and
+/// the paths the text names are relative to `name`'s directory.
 pub fn load_str<W: ?Sized>(
     registry: &Registry<W>,
     name: &str,
     text: &str,
 ) -> Result<Loaded<W>, LoadError> {
-    let p = MemoryProvider::new().add(name, text);
+    let p = MemoryProvider::new().add(name, text).with_paths_on_disk();
     load(registry, &p, Path::new(name), None)
 }
 
@@ -182,6 +199,32 @@ fn run<W: ?Sized>(
         .models
         .first()
         .and_then(|(id, m)| m.main.as_ref().map(|mn| (*id, mn)));
+    let world = set.models.first().and_then(|(id, m)| {
+        let (name, span) = m.world.as_ref()?;
+        let dir = set.sources.get(*id).path.parent().unwrap_or(Path::new(""));
+        Some(Box::new(WorldFile {
+            path: files::normalize(&dir.join(name)),
+            file: *id,
+            span: span.clone(),
+        }))
+    });
+    // Only a check: a tree built from embedded text runs wherever its world may be.
+    if let Some(w) = world.as_ref().filter(|_| want.is_none())
+        && !provider.is_file(&w.path)
+    {
+        diags.push(
+            Diagnostic::error(
+                "missing-file",
+                w.file,
+                w.span.clone(),
+                format!("world: no scenario file {}", w.path.display()),
+            )
+            .with_help("the world's path is relative to the tree file's directory"),
+        );
+    }
+    for t in &order {
+        diags.extend(unused_ports(t));
+    }
     if let Some((file, (name, span))) = main
         && !trees.contains_key(name.as_str())
     {
@@ -249,7 +292,7 @@ fn run<W: ?Sized>(
         let keep = Some(i) == keep_first;
         let warn = keep || !referenced.contains(t.name.as_str());
         let (tree, d, n) =
-            Compiler::new(registry, &trees, &set.sources, &budget).build(&t.name, warn);
+            Compiler::new(registry, &trees, &set.sources, provider, &budget).build(&t.name, warn);
         made += n;
         diags.extend(d);
         if keep {
@@ -268,6 +311,7 @@ fn run<W: ?Sized>(
             .map(|t| (t.name.clone(), t.doc.clone()))
             .collect(),
         main: main.map(|(_, (n, _))| n.clone()),
+        world,
     };
     let built = if report.has_errors() { None } else { built };
     (built, report)

@@ -44,6 +44,25 @@ pub fn parse(text: &str) -> Result<Ast, SyntaxError> {
     Ok(v)
 }
 
+/// The name a RON document's value starts with (`TreeFile` in `TreeFile(..)`, after any
+/// comments and attributes), read without parsing the rest: what kind of file it is.
+pub fn head_name(text: &str) -> Option<&str> {
+    let mut p = Parser {
+        s: text.as_bytes(),
+        text,
+        pos: 0,
+        depth: 0,
+    };
+    p.skip_ws().ok()?;
+    p.skip_attributes().ok()?;
+    if !matches!(p.peek(), Some(c) if c.is_ascii_alphabetic() || c == b'_') {
+        return None;
+    }
+    let start = p.pos;
+    let end = p.ident().span.end;
+    Some(&text[start..end])
+}
+
 /// Format characters that print as nothing: zero-width spaces and joiners, direction
 /// marks and overrides, the byte-order mark.
 fn is_invisible(c: char) -> bool {
@@ -563,6 +582,22 @@ mod tests {
         assert!(parse("\"abc").is_err());
         assert!(parse("99999999999999999999").is_err());
         assert!(parse("1 2").is_err());
+    }
+
+    #[test]
+    fn the_head_name_is_read_past_comments_and_attributes() {
+        assert_eq!(
+            head_name("// c\n/* d */ #![enable(x)]\n TreeFile(trees: {})"),
+            Some("TreeFile")
+        );
+        assert_eq!(
+            head_name("Scenario(site: Hip"),
+            Some("Scenario"),
+            "the rest is not parsed"
+        );
+        assert_eq!(head_name("(a: 1)"), None);
+        assert_eq!(head_name("/* open"), None);
+        assert_eq!(head_name(""), None);
     }
 
     #[test]

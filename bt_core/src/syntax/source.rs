@@ -80,6 +80,20 @@ impl SourceFile {
         (line + 1, col + 1)
     }
 
+    /// Byte offset of 1-based `line` and `column` (in characters), as other readers
+    /// locate their errors; past the end of a line, its end; past the last line, the end.
+    pub fn offset(&self, line: usize, column: usize) -> usize {
+        let Some(start) = self.line_start(line) else {
+            return self.text.len();
+        };
+        let text = self.line_text(line);
+        let within = text
+            .char_indices()
+            .nth(column.saturating_sub(1))
+            .map_or(text.len(), |(i, _)| i);
+        start + within
+    }
+
     /// Number of lines (a text without newlines has one).
     pub fn line_count(&self) -> usize {
         self.line_starts.len()
@@ -152,6 +166,17 @@ impl Sources {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_line_and_column_give_back_their_offset() {
+        let f = SourceFile::new("a".into(), "ab\n→x\n".into());
+        for offset in [0, 1, 3, 6] {
+            let (l, c) = f.line_col(offset);
+            assert_eq!(f.offset(l, c), offset);
+        }
+        assert_eq!(f.offset(2, 99), 7, "past the end of the line: its end");
+        assert_eq!(f.offset(9, 1), 8, "past the last line: the end");
+    }
 
     #[test]
     fn columns_count_characters_on_long_and_short_lines() {

@@ -9,6 +9,8 @@ mod estimates;
 mod fuzz_loader;
 mod halting;
 mod loader_errors;
+mod port_checks;
 mod ports_runtime;
 mod procedure_file;
 mod subtrees;
+mod tree_ports;

@@ -7,12 +7,13 @@ use std::ops::Range;
 use std::time::Duration;
 
 use super::scope::{Scope, SlotUse};
-use crate::blackboard::{Blackboard, SlotId};
+use crate::blackboard::Blackboard;
 use crate::leaf::Leaf;
 use crate::manifest::NodeKind;
 use crate::registry::Registry;
 use crate::status::NodeStatus;
 use crate::syntax::diagnostic::{Diagnostic, Severity};
+use crate::syntax::files::SourceProvider;
 use crate::syntax::model::{NodeSpec, SpecKind, TreeDecl};
 use crate::syntax::source::{FileId, Sources};
 use crate::tree::{Node, NodeId, NodeInfo, Op, Parts, Tree};
@@ -36,6 +37,8 @@ pub(crate) struct Compiler<'a, W: ?Sized> {
     pub(super) registry: &'a Registry<W>,
     pub(super) trees: &'a HashMap<&'a str, &'a TreeDecl>,
     pub(super) sources: &'a Sources,
+    /// Where the files a tree's paths name are looked for.
+    pub(super) provider: &'a dyn SourceProvider,
     pub diags: Vec<Diagnostic>,
     pub(super) nodes: Vec<Node>,
     pub(super) children: Vec<u32>,
@@ -56,6 +59,7 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
         registry: &'a Registry<W>,
         trees: &'a HashMap<&'a str, &'a TreeDecl>,
         sources: &'a Sources,
+        provider: &'a dyn SourceProvider,
         budget: &'a Cell<usize>,
     ) -> Self {
         Compiler {
@@ -63,6 +67,7 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
             registry,
             trees,
             sources,
+            provider,
             diags: Vec::new(),
             nodes: Vec::new(),
             children: Vec::new(),
@@ -109,8 +114,9 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
         let Some(decl) = self.trees.get(name).copied() else {
             return (None, self.diags, 0);
         };
-        let mut scope = Scope::new(String::new());
+        let mut scope = Scope::new(String::new(), None);
         self.stack.push(name);
+        self.declare_port_types(decl, &mut scope);
         let root = decl.root.as_ref().and_then(|r| {
             self.node(
                 r,
@@ -148,15 +154,15 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
     }
 
     fn unwritten_warnings(&mut self) {
-        for (i, u) in self.uses.iter().enumerate() {
+        for u in &self.uses {
             if u.written {
                 continue;
             }
             if let Some((file, span)) = u.reads.first() {
-                let key = self.bb.slot_name(SlotId(i as u32)).to_string();
+                let key = u.describe();
                 self.diags.push(
-                    Diagnostic::warning("unwritten-key", *file, span.clone(), format!("blackboard key `{key}` is read here but no node writes it and it has no initial value"))
-                        .with_help("give it a value in the tree's `blackboard: {..}`, remap it from the caller, or connect an output port to it"),
+                    Diagnostic::warning("unwritten-key", *file, span.clone(), format!("{key} is read here but no node writes it and it has no initial value"))
+                        .with_help("give it a value in the tree's `blackboard: {..}`, declare it as an in-port in its `ports: {..}`, remap it from the caller, or connect an output port to it"),
                 );
             }
         }
@@ -217,7 +223,7 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
             SpecKind::Decorator(d, _) => d.name(),
             SpecKind::Leaf { type_name, .. } => &type_name.name,
             SpecKind::SubTree { tree, .. } => &tree.name,
-            SpecKind::Invalid => "?",
+            SpecKind::Invalid(_) => "?",
         }
     }
 

@@ -1,16 +1,19 @@
 //! Leaves: their registered type, their ports bound to keys and literals, the node built.
 
+use std::ops::Range;
+
 use super::compiler::{Compiler, Place};
 use super::literal::{key_ref, literal, source_text};
 use super::scope::Scope;
-use crate::manifest::{NodeKind, NodeManifest};
-use crate::ports::{Binding, PortBindings};
+use crate::manifest::{NodeKind, NodeManifest, PortSpec};
+use crate::ports::{Binding, PortBindings, accepts_of};
 use crate::registry::NodeType;
 use crate::syntax::ast::{Ast, Ident};
 use crate::syntax::model::NodeSpec;
 use crate::syntax::palette::BUILTIN_SYNTAX;
 use crate::syntax::source::FileId;
 use crate::syntax::suggest::{closest, did_you_mean_within};
+use crate::value::Value;
 
 /// A leaf's ports as the file binds them, with what graphs show of each.
 struct Bound {
@@ -31,7 +34,10 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
         scope: &mut Scope,
     ) -> Option<u32> {
         let file = at.decl.file;
-        let nt = self.leaf_type(kind, type_name, file)?;
+        let Some(nt) = self.leaf_type(kind, type_name, file) else {
+            self.keys_of_unknown(ports, scope);
+            return None;
+        };
         let m = &nt.manifest;
         let before = self.diags.len();
         self.check_kind(m, kind, type_name, file);
@@ -159,12 +165,46 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
                     format!("port `{}` of `{}` is an output: it needs a blackboard key such as \"{{{}}}\", not a literal", ps.name, m.name, ps.name),
                 ),
                 None => match literal(ast, ps.ty) {
-                    Ok(v) => bound.bindings.push((ps.name, Binding::Literal(v))),
+                    Ok(v) => {
+                        let what = format!("port `{}` of `{}`", ps.name, m.name);
+                        if let Some(v) = self.accepted(ps, v, file, &ast.span, &what) {
+                            bound.bindings.push((ps.name, Binding::Literal(v)));
+                        }
+                    }
                     Err(e) => self.error("port-type", file, ast.span.clone(), format!("port `{}` of `{}`: {e}", ps.name, m.name)),
                 },
             }
         }
         bound
+    }
+
+    /// A port's literal once its declaration accepts it: in its range, one of its
+    /// choices, a path resolved to a file that is there. `None` after an error at it.
+    fn accepted(
+        &mut self,
+        ps: &PortSpec,
+        v: Value,
+        file: FileId,
+        span: &Range<usize>,
+        what: &str,
+    ) -> Option<Value> {
+        if let Some(why) = accepts_of(ps).refusal(ps.name, &v) {
+            self.error("port-value", file, span.clone(), format!("{what}: {why}"));
+            return None;
+        }
+        self.resolve_path(v, ps.ty, file, span, what)
+    }
+
+    /// The keys an unknown node names are used by something: they are known to the scope
+    /// (a SubTree's remap of them is no error) and count as written (whatever reads them
+    /// is not warned about a writer that is only misspelt).
+    pub(super) fn keys_of_unknown(&mut self, ports: &[(Ident, Ast)], scope: &mut Scope) {
+        for (_, ast) in ports {
+            if let Some(Ok(key)) = key_ref(ast) {
+                let slot = self.slot(scope, key);
+                self.uses[slot.0 as usize].written = true;
+            }
+        }
     }
 
     /// The ports the file leaves out: their defaults, unset, or a `missing-port` error.

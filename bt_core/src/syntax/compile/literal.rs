@@ -33,6 +33,7 @@ fn expectation(ty: PortType) -> String {
         PortType::Int => "an integer".into(),
         PortType::Any => "a value".into(),
         PortType::FloatList => "a list of numbers such as [0.1, 0.2]".into(),
+        PortType::Path => "a file path such as \"policies/model.safetensors\"".into(),
         t => format!("a {t}"),
     }
 }

@@ -22,7 +22,13 @@ impl<W: ?Sized> Compiler<'_, W> {
             return None;
         }
         match &spec.kind {
-            SpecKind::Invalid => None,
+            SpecKind::Invalid(inside) => {
+                // Already an error: what it holds is still checked, under a stand-in.
+                let id = self.push(Op::Sequence, NodeKind::Control, "?", spec, &at);
+                let refs: Vec<&NodeSpec> = inside.iter().collect();
+                self.kids(&refs, &at, id, scope);
+                None
+            }
             SpecKind::Control(ck, children) => self.control(spec, *ck, children, at, scope),
             SpecKind::Parallel {
                 success,

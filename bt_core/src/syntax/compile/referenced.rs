@@ -8,9 +8,9 @@ use crate::syntax::model::{NodeSpec, SpecKind, TreeDecl};
 pub(crate) fn referenced_trees<'a>(decls: impl Iterator<Item = &'a TreeDecl>) -> HashSet<&'a str> {
     fn walk<'a>(n: &'a NodeSpec, out: &mut HashSet<&'a str>) {
         match &n.kind {
-            SpecKind::Control(_, c) | SpecKind::Parallel { children: c, .. } => {
-                c.iter().for_each(|c| walk(c, out))
-            }
+            SpecKind::Control(_, c)
+            | SpecKind::Parallel { children: c, .. }
+            | SpecKind::Invalid(c) => c.iter().for_each(|c| walk(c, out)),
             SpecKind::Switch { cases, default, .. } => {
                 cases.iter().for_each(|(_, c)| walk(c, out));
                 if let Some(d) = default {
@@ -21,7 +21,7 @@ pub(crate) fn referenced_trees<'a>(decls: impl Iterator<Item = &'a TreeDecl>) ->
             SpecKind::SubTree { tree, .. } => {
                 out.insert(tree.name.as_str());
             }
-            SpecKind::Leaf { .. } | SpecKind::Invalid => {}
+            SpecKind::Leaf { .. } => {}
         }
     }
     let mut out = HashSet::new();

@@ -1,5 +1,6 @@
 //! SubTrees: the called tree found, a scope of its own with the caller's keys remapped
-//! into it, the tree expanded there, and the remaps checked against the keys it uses.
+//! into it, the tree expanded there, and the remaps checked: against the ports the tree
+//! declares (`tree_ports.rs`), or, for a tree that declares none, the keys it uses.
 
 use std::collections::HashSet;
 
@@ -23,17 +24,26 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
         scope: &mut Scope,
     ) -> Option<u32> {
         let file = at.decl.file;
-        let (sub_name, sub) = self.called(tree, file)?;
+        let Some((sub_name, sub)) = self.called(tree, file) else {
+            self.keys_of_unknown(remap, scope);
+            return None;
+        };
         let n = self.instances.entry(sub_name).or_insert(0);
         *n += 1;
-        let mut inner = Scope::new(format!("{sub_name}#{n}/"));
-        self.remap_into(remap, file, scope, &mut inner);
+        let mut inner = Scope::new(format!("{sub_name}#{n}/"), Some(sub_name));
+        let literals = if sub.ports.is_some() {
+            self.bind_ports(sub, tree, remap, file, scope, &mut inner)
+        } else {
+            self.remap_into(remap, file, scope, &mut inner);
+            Vec::new()
+        };
         let id = self.push(Op::SubTree, NodeKind::SubTree, "SubTree", spec, &at);
         self.info[id as usize].params = remap
             .iter()
             .map(|(k, a)| (k.name.clone(), source_text(a)))
             .collect();
         self.stack.push(sub_name);
+        self.declare_port_types(sub, &mut inner);
         let root = sub.root.as_ref().and_then(|r| {
             let seg = Self::label(r).to_string();
             let place = Place {
@@ -46,7 +56,11 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
         });
         self.initials(sub, &mut inner);
         self.stack.pop();
-        self.check_remaps(remap, sub_name, file, &inner);
+        if sub.ports.is_some() {
+            self.set_port_literals(&literals, sub_name, file);
+        } else {
+            self.check_remaps(remap, sub_name, file, &inner);
+        }
         let root = root?;
         self.set_children(id, &[root]);
         Some(id)
@@ -134,17 +148,16 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
             if key_ref(ast).is_none() {
                 let slot = inner.keys[&key.name];
                 let ty = self.bb.slots()[slot.0 as usize].ty;
+                let what = format!("`{}` of tree `{sub_name}`", key.name);
                 match literal(ast, ty) {
                     Ok(v) => {
-                        self.bb.set_initial(slot, v);
-                        self.uses[slot.0 as usize].written = true;
+                        if let Some(v) = self.resolve_path(v, ty, file, &ast.span, &what) {
+                            self.set_literal(slot, v, file, ast.span.clone(), &what);
+                        }
                     }
-                    Err(e) => self.error(
-                        "port-type",
-                        file,
-                        ast.span.clone(),
-                        format!("`{}` of tree `{sub_name}`: {e}", key.name),
-                    ),
+                    Err(e) => {
+                        self.error("port-type", file, ast.span.clone(), format!("{what}: {e}"))
+                    }
                 }
             }
         }

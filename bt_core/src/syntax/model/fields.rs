@@ -25,6 +25,7 @@ impl ModelReader<'_> {
     /// `Parallel(success: n, failure: m, children: [..])`.
     fn parallel(&mut self, tag: &Ident, fields: &[(Ident, Ast)], span: Range<usize>) -> NodeSpec {
         let (mut success, mut failure, mut children) = (None, None, None);
+        let mut inside = Vec::new();
         for (f, v) in fields {
             match f.name.as_str() {
                 "success" | "failure" => match count(Some(v)) {
@@ -42,14 +43,17 @@ impl ModelReader<'_> {
                 },
                 "children" => match self.children(v) {
                     Some(c) => children = Some((c, v.span.clone())),
-                    None => self.error(
-                        "node-shape",
-                        v.span.clone(),
-                        format!(
-                            "Parallel `children` expects a list of nodes, found {}",
-                            v.kind.describe()
-                        ),
-                    ),
+                    None => {
+                        self.error(
+                            "node-shape",
+                            v.span.clone(),
+                            format!(
+                                "Parallel `children` expects a list of nodes, found {}",
+                                v.kind.describe()
+                            ),
+                        );
+                        inside = self.salvage([v]);
+                    }
                 },
                 other => self.error_help(
                     "node-shape",
@@ -67,7 +71,7 @@ impl ModelReader<'_> {
                 tag.span.clone(),
                 "Parallel needs `children: [..]`",
             );
-            return Self::invalid(span);
+            return Self::invalid_with(span, inside);
         };
         let n = children.len() as u32;
         if n == 0 {
@@ -157,7 +161,9 @@ impl ModelReader<'_> {
                 tag.span.clone(),
                 "Switch needs `key: \"{key}\"`",
             );
-            return Self::invalid(span);
+            let mut inside: Vec<NodeSpec> = cases.into_iter().map(|(_, n)| n).collect();
+            inside.extend(default.map(|d| *d));
+            return Self::invalid_with(span, inside);
         };
         if !saw_cases || (cases.is_empty() && default.is_none()) {
             self.error(

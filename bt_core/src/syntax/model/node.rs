@@ -14,11 +14,44 @@ use crate::syntax::suggest::did_you_mean;
 
 impl ModelReader<'_> {
     pub(super) fn invalid(span: Range<usize>) -> NodeSpec {
+        Self::invalid_with(span, Vec::new())
+    }
+
+    /// An invalid node that holds `inside`, the nodes still to check.
+    pub(super) fn invalid_with(span: Range<usize>, inside: Vec<NodeSpec>) -> NodeSpec {
         NodeSpec {
             span,
             name: None,
-            kind: SpecKind::Invalid,
+            kind: SpecKind::Invalid(inside),
         }
+    }
+
+    /// The nodes written among `items` of something that is not a valid node (an unknown
+    /// type, a wrong number of arguments): each is read, so its own mistakes are reported
+    /// and the keys and subtrees it uses are known, instead of one typo hiding a branch.
+    pub(super) fn salvage<'x>(
+        &mut self,
+        items: impl IntoIterator<Item = &'x Ast>,
+    ) -> Vec<NodeSpec> {
+        let node_like = |a: &Ast| {
+            matches!(
+                a.kind,
+                AstKind::Tuple(Some(_), _) | AstKind::Struct(Some(_), _)
+            )
+        };
+        let mut out = Vec::new();
+        for a in items {
+            match &a.kind {
+                AstKind::List(xs) => {
+                    for x in xs.iter().filter(|x| node_like(x)) {
+                        out.push(self.node(x));
+                    }
+                }
+                _ if node_like(a) => out.push(self.node(a)),
+                _ => {}
+            }
+        }
+        out
     }
 
     /// Read one node.
@@ -29,7 +62,11 @@ impl ModelReader<'_> {
             AstKind::Struct(Some(tag), _) if tag.name == "Parallel" || tag.name == "Switch" => {
                 return self.struct_node(ast, tag);
             }
-            AstKind::Struct(Some(tag), _) => {
+            AstKind::Struct(Some(tag), fields) => {
+                if !BUILTIN_SYNTAX.contains(&tag.name.as_str()) {
+                    let inside = self.unknown(tag, fields.iter().map(|(_, v)| v));
+                    return Self::invalid_with(span, inside);
+                }
                 self.error(
                     "node-shape",
                     tag.span.clone(),
@@ -38,7 +75,8 @@ impl ModelReader<'_> {
                         tag.name
                     ),
                 );
-                return Self::invalid(span);
+                let inside = self.salvage(fields.iter().map(|(_, v)| v));
+                return Self::invalid_with(span, inside);
             }
             AstKind::Name(tag) => (tag, &[][..]),
             k => {
@@ -103,29 +141,40 @@ impl ModelReader<'_> {
             "Condition" => self.leaf(NodeKind::Condition, tag, items, span),
             "SubTree" => self.subtree(tag, items, span),
             "Named" => self.named(tag, items, span),
-            other => {
-                let help = if self.leaf_names.contains(&other) {
-                    Some(format!(
-                        "`{other}` is a registered leaf: write Action(\"{other}\", {{..}}) or Condition(\"{other}\", {{..}})"
-                    ))
-                } else {
-                    did_you_mean(
-                        other,
-                        BUILTIN_SYNTAX
-                            .iter()
-                            .copied()
-                            .chain(self.leaf_names.iter().copied()),
-                    )
-                };
-                self.error_help(
-                    "unknown-node",
-                    tag.span.clone(),
-                    format!("unknown node type `{other}`"),
-                    help,
-                );
-                Self::invalid(span)
+            _ => {
+                let inside = self.unknown(tag, items);
+                Self::invalid_with(span, inside)
             }
         }
+    }
+
+    /// Report an unknown node type (one error), then read what it holds.
+    fn unknown<'x>(
+        &mut self,
+        tag: &Ident,
+        items: impl IntoIterator<Item = &'x Ast>,
+    ) -> Vec<NodeSpec> {
+        let other = tag.name.as_str();
+        let help = if self.leaf_names.contains(&other) {
+            Some(format!(
+                "`{other}` is a registered leaf: write Action(\"{other}\", {{..}}) or Condition(\"{other}\", {{..}})"
+            ))
+        } else {
+            did_you_mean(
+                other,
+                BUILTIN_SYNTAX
+                    .iter()
+                    .copied()
+                    .chain(self.leaf_names.iter().copied()),
+            )
+        };
+        self.error_help(
+            "unknown-node",
+            tag.span.clone(),
+            format!("unknown node type `{other}`"),
+            help,
+        );
+        self.salvage(items)
     }
 
     pub(super) fn children(&mut self, list: &Ast) -> Option<Vec<NodeSpec>> {
@@ -155,12 +204,14 @@ impl ModelReader<'_> {
                             list.kind.describe()
                         ),
                     );
-                    return Self::invalid(span);
+                    let inside = self.salvage(items);
+                    return Self::invalid_with(span, inside);
                 }
             },
             _ => {
                 self.error("child-count", tag.span.clone(), format!("{name} expects one list of children: {name}([a, b, ..]), found {} arguments", items.len()));
-                return Self::invalid(span);
+                let inside = self.salvage(items);
+                return Self::invalid_with(span, inside);
             }
         };
         let n = children.len();
@@ -208,7 +259,8 @@ impl ModelReader<'_> {
                         items.len()
                     ),
                 );
-                return Self::invalid(span);
+                let inside = self.salvage(items);
+                return Self::invalid_with(span, inside);
             }
             (Some(p), _) => {
                 self.error(
@@ -219,7 +271,8 @@ impl ModelReader<'_> {
                         items.len()
                     ),
                 );
-                return Self::invalid(span);
+                let inside = self.salvage(items);
+                return Self::invalid_with(span, inside);
             }
         };
         let child = self.node(child);
@@ -243,7 +296,7 @@ impl ModelReader<'_> {
                     arg.1
                 ),
             );
-            return Self::invalid(span);
+            return Self::invalid_with(span, vec![child]);
         };
         NodeSpec {
             span,
@@ -347,12 +400,14 @@ impl ModelReader<'_> {
                             name.kind.describe()
                         ),
                     );
-                    Self::invalid(span)
+                    let inside = vec![self.node(node)];
+                    Self::invalid_with(span, inside)
                 }
             },
             _ => {
                 self.error("node-shape", tag.span.clone(), format!("Named expects a name and a node: Named(\"label\", node), found {} arguments", items.len()));
-                Self::invalid(span)
+                let inside = self.salvage(items);
+                Self::invalid_with(span, inside)
             }
         }
     }

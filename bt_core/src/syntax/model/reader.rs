@@ -19,8 +19,8 @@ pub struct ModelReader<'a> {
     pub leaf_names: &'a [&'a str],
 }
 
-const FILE_FIELDS: &[&str] = &["include", "main", "trees"];
-const TREE_FIELDS: &[&str] = &["doc", "blackboard", "root"];
+const FILE_FIELDS: &[&str] = &["include", "main", "world", "trees"];
+const TREE_FIELDS: &[&str] = &["doc", "ports", "blackboard", "root"];
 
 impl ModelReader<'_> {
     pub(super) fn error(&mut self, code: &'static str, span: Range<usize>, msg: impl Into<String>) {
@@ -92,6 +92,19 @@ impl ModelReader<'_> {
                         format!("`main` expects a tree name string, found {}", k.describe()),
                     ),
                 },
+                "world" => match &value.kind {
+                    AstKind::Str(s) if !s.is_empty() => {
+                        model.world = Some((s.clone(), value.span.clone()))
+                    }
+                    k => self.error(
+                        "file-shape",
+                        value.span.clone(),
+                        format!(
+                            "`world` expects the path of a scenario file, relative to this file, found {}",
+                            k.describe()
+                        ),
+                    ),
+                },
                 "trees" => {
                     seen_trees = true;
                     self.trees(value, &mut model);
@@ -100,7 +113,7 @@ impl ModelReader<'_> {
                     "file-shape",
                     field.span.clone(),
                     format!(
-                        "unknown field `{other}` of TreeFile; expected one of include, main, trees"
+                        "unknown field `{other}` of TreeFile; expected one of include, main, world, trees"
                     ),
                     did_you_mean(other, FILE_FIELDS.iter().copied()),
                 ),
@@ -148,6 +161,7 @@ impl ModelReader<'_> {
             file: self.file,
             doc: String::new(),
             blackboard: Vec::new(),
+            ports: None,
             root: None,
         };
         let AstKind::Struct(tag, fields) = &v.kind else {
@@ -214,6 +228,7 @@ impl ModelReader<'_> {
                         ),
                     ),
                 },
+                "ports" => decl.ports = Some(self.tree_ports(value)),
                 "root" => {
                     has_root = true;
                     decl.root = Some(self.node(value));
@@ -222,7 +237,7 @@ impl ModelReader<'_> {
                     "file-shape",
                     field.span.clone(),
                     format!(
-                        "unknown field `{other}` of Tree; expected one of doc, blackboard, root"
+                        "unknown field `{other}` of Tree; expected one of doc, ports, blackboard, root"
                     ),
                     did_you_mean(other, TREE_FIELDS.iter().copied()),
                 ),
@@ -235,6 +250,7 @@ impl ModelReader<'_> {
                 format!("tree '{name}' has no `root` node"),
             );
         }
+        self.port_keys_not_in_blackboard(&mut decl);
         decl
     }
 }

@@ -3,17 +3,20 @@
 use std::ops::Range;
 use std::time::Duration;
 
-use crate::manifest::NodeKind;
+use crate::manifest::{NodeKind, PortDirection};
 use crate::syntax::ast::{Ast, Ident};
 use crate::syntax::source::FileId;
+use crate::value::PortType;
 
-/// A tree file: includes, optional main tree, named trees.
+/// A tree file: includes, optional main tree, its default world, named trees.
 #[derive(Debug, Default)]
 pub struct FileModel {
     /// Included paths, relative to this file.
     pub includes: Vec<(String, Range<usize>)>,
     /// The tree `run` starts.
     pub main: Option<(String, Range<usize>)>,
+    /// The world the file is meant to run in (a scenario file, relative to this file).
+    pub world: Option<(String, Range<usize>)>,
     /// Trees in file order.
     pub trees: Vec<TreeDecl>,
 }
@@ -31,8 +34,43 @@ pub struct TreeDecl {
     pub doc: String,
     /// Initial blackboard values of its scope.
     pub blackboard: Vec<(String, Range<usize>, Ast)>,
+    /// The ports callers bind, when the tree declares them (`ports: {..}`); a tree that
+    /// declares none lets a SubTree remap any key it uses.
+    pub ports: Option<Vec<TreePort>>,
     /// The root node (None if it was missing or invalid).
     pub root: Option<NodeSpec>,
+}
+
+impl TreeDecl {
+    /// The declared port `name`, if the tree declares ports and that one.
+    pub fn port(&self, name: &str) -> Option<&TreePort> {
+        self.ports.as_ref()?.iter().find(|p| p.name == name)
+    }
+}
+
+/// A port a tree declares: a key of its blackboard that callers set (in) or read back
+/// (out), written `"name": In(doc: "..", default: 1.0, type: Float)`.
+#[derive(Debug)]
+pub struct TreePort {
+    /// The key's name.
+    pub name: String,
+    /// Span of the name.
+    pub span: Range<usize>,
+    /// In, Out or InOut.
+    pub direction: PortDirection,
+    /// What it is, for callers.
+    pub doc: String,
+    /// Its value when a caller does not set it; an in-port without one is required.
+    pub default: Option<Ast>,
+    /// Its declared type and where it is declared, if declared.
+    pub ty: Option<(PortType, Range<usize>)>,
+}
+
+impl TreePort {
+    /// Whether every caller must set it.
+    pub fn required(&self) -> bool {
+        self.direction.reads() && self.default.is_none()
+    }
 }
 
 /// A node as written.
@@ -118,8 +156,9 @@ pub enum SpecKind {
         tree: Ident,
         remap: Vec<(Ident, Ast)>,
     },
-    /// Something already reported as an error; kept so siblings are still checked.
-    Invalid,
+    /// Something already reported as an error (an unknown node type, a wrong shape); kept
+    /// with the nodes found inside it, so that they and its siblings are still checked.
+    Invalid(Vec<NodeSpec>),
 }
 
 impl ControlKind {
