@@ -25,7 +25,7 @@
 //! (`mp` sees no tape), `policy` (an action that is not finite), `safety`, `unreachable`,
 //! `stopped`, `hal`, `port`.
 
-use std::path::Path;
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -118,8 +118,8 @@ bt_core::leaf_ports! {
     struct Ports {
         /// The policy (a literal): `expert` is `expert_ff`.
         policy: in Arc<str>, required, choices(PolicyKind::NAMES);
-        /// Model file of a learned policy (safetensors), relative to the working directory.
-        model: in Arc<str>, optional;
+        /// Model file of a learned policy (safetensors), relative to the tree file.
+        model: in PathBuf, optional;
         /// Direction into the tape along the surface (AlignFingertip's `inward`; default:
         /// the tool's x).
         inward: in Arc<[f64]>, if_written, check(point -> Vec3);
@@ -460,9 +460,9 @@ fn build(p: &PortBindings<'_>, sink: Option<DemoSink>) -> Result<ScratchTapeEdge
         .ok_or_else(|| BuildError::port("policy", "port 'policy' is required"))?;
     let kind = PolicyKind::parse(&name)
         .map_err(|w| BuildError::port("policy", format!("port 'policy': {w}")))?;
-    let model = match p.literal::<Arc<str>>("model")? {
+    let model = match p.literal::<PathBuf>("model")? {
         Some(path) if kind.learned() => {
-            let m = ChunkModel::load(Path::new(&*path))
+            let m = ChunkModel::load(&path)
                 .map_err(|e| BuildError::port("model", format!("port 'model': {e}")))?;
             Some(Arc::new(m))
         }
