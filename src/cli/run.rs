@@ -30,10 +30,12 @@ pub struct Args {
     #[arg(long, value_name = "NAME")]
     tree: Option<String>,
     /// A scenario file (site, tissue, noise, faults, seed) for the simulator, run as
-    /// written; a procedure brings its own (which the procedure sizes to its dressing).
+    /// written; a procedure brings its own (which the procedure sizes to its dressing), and
+    /// a tree file may name one (`world: ".."`), which this overrides.
     #[arg(long, value_name = "FILE", conflicts_with = "site")]
     scenario: Option<PathBuf>,
-    /// Wound site of the default scenario, for a tree file run without `--scenario`.
+    /// Wound site of the default scenario, for a tree file run without `--scenario` (its
+    /// own `world` is then not used).
     #[arg(long, value_enum)]
     site: Option<SiteArg>,
     /// Seed of the simulation (default 0, or the scenario file's seed).
@@ -119,16 +121,22 @@ impl Args {
         }
     }
 
-    /// The scenario to simulate: `--scenario`, the procedure's, or the site's default;
-    /// `--seed` wins. Also the file it came from, if any.
+    /// The scenario to simulate: `--scenario`, the procedure's, the tree file's `world`,
+    /// or the site's default; `--seed` wins. Also the file it came from, if any.
     fn scenario(
         &self,
         procedure: Option<&Procedure>,
+        tree_world: Option<&Path>,
     ) -> Result<(Scenario, Option<PathBuf>), CliError> {
         let file = self
             .scenario
             .clone()
-            .or_else(|| procedure.map(|p| p.scenario.clone()));
+            .or_else(|| procedure.map(|p| p.scenario.clone()))
+            .or_else(|| {
+                tree_world
+                    .filter(|_| self.site.is_none())
+                    .map(Path::to_path_buf)
+            });
         let mut s = match &file {
             Some(path) => Scenario::load(path)?,
             None => Scenario::new(self.site.unwrap_or(SiteArg::Leg).into(), 0),
@@ -146,7 +154,11 @@ impl Args {
 }
 
 /// The robot a run acts on: the drivers of a real HAL configuration, else the simulator.
-fn world(args: &Args, procedure: Option<&Procedure>) -> Result<World, CliError> {
+fn world(
+    args: &Args,
+    procedure: Option<&Procedure>,
+    tree_world: Option<&Path>,
+) -> Result<World, CliError> {
     let config = match &args.hal {
         Some(path) => Some((HalConfig::load(path)?, path)),
         None => None,
@@ -161,7 +173,7 @@ fn world(args: &Args, procedure: Option<&Procedure>) -> Result<World, CliError> 
             procedure.map_or_else(|| Site::from(args.site.unwrap_or(SiteArg::Leg)), |p| p.site);
         return Ok(World::real(&c, path, site.region())?);
     }
-    let (scenario, file) = args.scenario(procedure)?;
+    let (scenario, file) = args.scenario(procedure, tree_world)?;
     Ok(World::simulated(scenario, file.as_deref())?)
 }
 
@@ -180,13 +192,20 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Target::File(f) => (f.clone(), None),
         Target::Procedure(p) => (p.tree.clone(), Some(p.as_ref())),
     };
+    let loaded = load_tree_printing_warnings(&file, args.tree.as_deref(), io)?;
+    let tree_world = loaded.world().map(Path::to_path_buf);
     let LoadedTree {
         mut tree, files, ..
-    } = load_tree_printing_warnings(&file, args.tree.as_deref(), io)?;
+    } = loaded;
     if let Some(p) = procedure {
         p.apply_to_tree(&mut tree)?;
     }
-    let mut world = world(args, procedure)?;
+    let mut world = world(args, procedure, tree_world.as_deref())?;
+    // A tree file run in the default world, which may lack what it acts on.
+    let default_world = procedure.is_none()
+        && tree_world.is_none()
+        && args.scenario.is_none()
+        && world.seed.is_some();
     if let Some(c) = procedure.and_then(|p| p.parameters.force_ceiling_n) {
         world.set_ceiling(c)?;
     }
@@ -226,6 +245,15 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     tick_loop::catch_interrupts().map_err(CliError::Usage)?;
     let ran = run.execute(&mut tree, &mut world)?;
     ran.report.render(io.out, Some(ran.outcome.wall))?;
+    if default_world && !matches!(ran.outcome.finish, Finish::Done(Status::Success)) {
+        writeln!(
+            io.err,
+            "hint: the tree ran in the simulator's default world, the bare {:?}; give it the \
+             world it needs with --scenario FILE, or name one in the tree file: \
+             TreeFile(world: \"scenarios/x.ron\", ..)",
+            Site::from(args.site.unwrap_or(SiteArg::Leg))
+        )?;
+    }
     if let Some(path) = &args.json {
         crate::output_file::write_json(path, &ran.report)?;
         writeln!(io.out, "report: {}", path.display())?;

@@ -25,6 +25,13 @@ pub struct LoadedTree {
     pub report: Report,
 }
 
+impl LoadedTree {
+    /// The world the tree file names (`world: ".."`), resolved against the file.
+    pub fn world(&self) -> Option<&Path> {
+        self.report.world.as_ref().map(|w| w.path.as_path())
+    }
+}
+
 /// Load tree `name` (or the file's main) of the tree file at `path`.
 pub fn load_tree(path: &Path, name: Option<&str>) -> Result<LoadedTree, Error> {
     let loaded = bt_core::load(&registry(), &FsProvider, path, name)?;

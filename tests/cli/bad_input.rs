@@ -147,8 +147,9 @@ const CASES: &[Case] = &[
     case("trees/comments_only.ron", TREE, "found the end of the file", Loc::Here("3:1")),
     // A NUL and a terminal escape sequence: named by code point, never printed raw.
     case("trees/control_characters.ron", TREE, "found the character U+0000", Loc::Here("2:15")),
-    // Another RON file (a scenario) given as a tree file.
-    case("trees/not_a_tree_file.ron", TREE, "expected `TreeFile(..)`, found `Scenario(..)`", Loc::Here("2:1")),
+    // Another RON file (a scenario) given to `run` as a tree file (`validate` checks it
+    // as the scenario it is).
+    case("trees/not_a_tree_file.ron", &[Cmd::Run], "expected `TreeFile(..)`, found `Scenario(..)`", Loc::Here("2:1")),
     // Two trees of one name.
     case("trees/duplicate_tree.ron", TREE, "tree `m` is already defined", Loc::Here("5:9")),
     // A field given twice.

@@ -356,9 +356,11 @@ fn mutated_repository_trees_never_panic_the_loader_with_the_robots_nodes() {
     let bytes: Vec<Vec<u8>> = files.iter().map(|(_, b)| b.clone()).collect();
     let registry = redress::registry();
     let all = || {
-        files.iter().fold(MemoryProvider::new(), |p, (path, text)| {
-            p.add(path, text.clone())
-        })
+        // The trees' models and worlds are read from the repository.
+        let disk = MemoryProvider::new().with_paths_on_disk();
+        files
+            .iter()
+            .fold(disk, |p, (path, text)| p.add(path, text.clone()))
     };
     for (path, _) in &files {
         let r = bt_core::validate(&registry, &all(), Path::new(path));
