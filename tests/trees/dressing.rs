@@ -78,7 +78,10 @@ fn the_remove_dressing_tree_takes_the_tape_and_the_gauze_off_for_ten_seeds() {
                 s.spawn(move || {
                     let mut robot = World::simulated(scenario(seed), None).unwrap();
                     let telemetry = robot.telemetry.clone();
-                    let mut tree = load(&text);
+                    // Named by its path: the model it names is beside it.
+                    let mut tree = bt_core::load_str(&redress::registry(), path, &text)
+                        .unwrap_or_else(|e| panic!("{e}"))
+                        .tree;
                     let finish = run(&mut tree, &mut robot);
                     let bb = tree.blackboard();
                     (

@@ -15,7 +15,8 @@ fn scenario(seed: u64) -> Scenario {
 fn tree() -> Tree<Robot> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/trees/prepare_tape.ron");
     let text = std::fs::read_to_string(path).unwrap();
-    bt_core::load_str(&redress::registry(), "prepare_tape.ron", &text)
+    // Named by its path: the model it names is beside it.
+    bt_core::load_str(&redress::registry(), path, &text)
         .unwrap_or_else(|e| panic!("{e}"))
         .tree
 }
