@@ -1,9 +1,19 @@
 //! `redress validate`: every finding of every file, and a one-line verdict per file.
+//!
+//! A file is checked as what its top-level value says it is (`kind.rs`): a tree file, a
+//! scenario or the procedure catalog; every kind's findings are a [`Report`], rendered
+//! and counted the same way.
+
+mod catalog;
+mod checked;
+mod kind;
+mod located;
+mod scenario;
+mod tree;
 
 use std::path::{Path, PathBuf};
 
-use bt_core::Report;
-use bt_core::syntax::FsProvider;
+use checked::{Checked, count};
 
 use crate::cli::diagnostics::JsonDiagnostic;
 use crate::cli::error::CliError;
@@ -13,12 +23,17 @@ use crate::registry::registry;
 /// Arguments of `redress validate`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Tree files to check (their includes are checked with them).
+    /// Files to check: tree files (their includes are checked with them), scenario files
+    /// and procedure catalogs, each recognised by its top-level `TreeFile(..)`,
+    /// `Scenario(..)` or `Catalog(..)`.
     #[arg(required = true, value_name = "FILES")]
     files: Vec<PathBuf>,
     /// `text` for people, `json` (an array of findings) for editors.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Count warnings as errors: a file with any fails (exit code 2).
+    #[arg(long)]
+    deny_warnings: bool,
 }
 
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
@@ -26,13 +41,14 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     let mut failed = false;
     let mut json = Vec::new();
     for path in &args.files {
-        let report = bt_core::validate(&registry, &FsProvider, path);
-        failed |= report.has_errors();
+        let checked = kind::check(path, &registry);
+        let report = &checked.report;
+        failed |= report.has_errors() || (args.deny_warnings && report.warnings().next().is_some());
         match args.format {
-            Format::Json => json.extend(JsonDiagnostic::all(&report)),
+            Format::Json => json.extend(JsonDiagnostic::all(report)),
             Format::Text => {
-                write!(io.err, "{}", io.renderer.render_report(&report))?;
-                writeln!(io.out, "{}", summary(path, &report))?;
+                write!(io.err, "{}", io.renderer.render_report(report))?;
+                writeln!(io.out, "{}", summary(path, &checked, args.deny_warnings))?;
             }
         }
     }
@@ -44,7 +60,8 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
 }
 
 /// `ok: x.ron (3 trees, main: hip)` or `x.ron: 2 errors, 1 warning`.
-fn summary(path: &Path, r: &Report) -> String {
+fn summary(path: &Path, c: &Checked, deny_warnings: bool) -> String {
+    let r = &c.report;
     let (errors, warnings) = (r.errors().count(), r.warnings().count());
     let warned = if warnings > 0 {
         format!(", {}", count(warnings, "warning"))
@@ -54,21 +71,12 @@ fn summary(path: &Path, r: &Report) -> String {
     if errors > 0 {
         return format!("{}: {}{warned}", path.display(), count(errors, "error"));
     }
-    let main = match &r.main {
-        Some(m) => format!("main: {m}"),
-        None => "no main".into(),
-    };
-    format!(
-        "ok: {} ({}, {main}){warned}",
-        path.display(),
-        count(r.trees.len(), "tree")
-    )
-}
-
-fn count(n: usize, what: &str) -> String {
-    if n == 1 {
-        format!("1 {what}")
-    } else {
-        format!("{n} {what}s")
+    if deny_warnings && warnings > 0 {
+        return format!(
+            "{}: {} (denied by --deny-warnings)",
+            path.display(),
+            count(warnings, "warning")
+        );
     }
+    format!("ok: {} ({}){warned}", path.display(), c.what)
 }
