@@ -24,7 +24,10 @@ pub mod value;
 pub use blackboard::{Blackboard, BlackboardError, SlotId};
 pub use clock::{Clock, ManualClock};
 pub use leaf::{Ctx, Leaf};
-pub use manifest::{NodeKind, NodeManifest, PortDirection, PortSpec};
+pub use manifest::{
+    BLACKBOARD_FAILURE, FailureSpec, NodeKind, NodeManifest, PLAIN_FAILURE, PORT_FAILURE,
+    PortDirection, PortSpec,
+};
 pub use observer::{ConsoleObserver, Observer, OwnedTransition, Transition, TransitionLog};
 pub use ports::{BuildError, InOut, Input, Output, PortBindings, Range};
 pub use registry::{Registry, RegistryError};

@@ -120,6 +120,39 @@ impl PortSpec {
     }
 }
 
+/// A failure code a leaf can return, with what it means: the leaf's declaration of
+/// what [`crate::Failure::code`] may hold when it fails.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct FailureSpec {
+    /// The code (`no_tape`, `safety`).
+    pub code: &'static str,
+    /// What it means, in one line.
+    pub doc: &'static str,
+}
+
+impl FailureSpec {
+    /// A code and its meaning.
+    pub const fn new(code: &'static str, doc: &'static str) -> Self {
+        FailureSpec { code, doc }
+    }
+}
+
+/// `port`: what the engine gives any leaf whose input cannot be used.
+pub const PORT_FAILURE: FailureSpec = FailureSpec::new(
+    "port",
+    "an input cannot be used: unset, or its value refused by the port's declaration (the text names the port)",
+);
+/// `blackboard`: what the engine gives any leaf whose port's key cannot be read or written.
+pub const BLACKBOARD_FAILURE: FailureSpec = FailureSpec::new(
+    "blackboard",
+    "a port's key holds nothing yet, or a value of another type than the port's",
+);
+/// `failure`: what the engine gives a leaf that returns Failure without a reason.
+pub const PLAIN_FAILURE: FailureSpec = FailureSpec::new(
+    "failure",
+    "returned Failure without a reason (a condition that does not hold)",
+);
+
 /// Role of a node type in a tree.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum NodeKind {
@@ -151,6 +184,9 @@ pub struct NodeManifest {
     pub ports: Vec<PortSpec>,
     /// For built-in controls and decorators: how to write it in a tree file.
     pub syntax: Option<&'static str>,
+    /// Every failure code the leaf can return, its own first, then the engine's for its
+    /// ports ([`PORT_FAILURE`], [`BLACKBOARD_FAILURE`]), which adding ports declares.
+    pub failures: Vec<FailureSpec>,
 }
 
 impl NodeManifest {
@@ -163,6 +199,7 @@ impl NodeManifest {
             is_async: false,
             ports: Vec::new(),
             syntax: None,
+            failures: Vec::new(),
         }
     }
     /// A condition manifest.
@@ -174,6 +211,7 @@ impl NodeManifest {
             is_async: false,
             ports: Vec::new(),
             syntax: None,
+            failures: Vec::new(),
         }
     }
     /// Mark as asynchronous (stateful: start / running / halt).
@@ -181,18 +219,96 @@ impl NodeManifest {
         self.is_async = true;
         self
     }
-    /// Add a port.
+    /// Add a port, and the failures of using it: a port read can fail with `port` or
+    /// `blackboard`, a port written with `blackboard`.
     pub fn port(mut self, p: PortSpec) -> Self {
+        if p.direction.reads() {
+            self.implied(PORT_FAILURE);
+        }
+        self.implied(BLACKBOARD_FAILURE);
         self.ports.push(p);
         self
     }
     /// Add ports, in order (a [`crate::leaf_ports!`] declaration's `specs()`).
-    pub fn ports(mut self, ports: impl IntoIterator<Item = PortSpec>) -> Self {
-        self.ports.extend(ports);
+    pub fn ports(self, ports: impl IntoIterator<Item = PortSpec>) -> Self {
+        ports.into_iter().fold(self, Self::port)
+    }
+    /// Declare a failure code the leaf returns and what it means. Declaring a code again
+    /// (`port`, with what it means for this leaf) replaces its meaning in place.
+    pub fn failure(mut self, code: &'static str, doc: &'static str) -> Self {
+        let spec = FailureSpec::new(code, doc);
+        match self.failures.iter_mut().find(|f| f.code == code) {
+            Some(f) => *f = spec,
+            None => {
+                // The engine's codes stay last: a leaf's own come first.
+                let at = self
+                    .failures
+                    .iter()
+                    .position(|f| [PORT_FAILURE.code, BLACKBOARD_FAILURE.code].contains(&f.code))
+                    .unwrap_or(self.failures.len());
+                self.failures.insert(at, spec);
+            }
+        }
         self
+    }
+    /// Declare failure codes, in order (codes several leaves share).
+    pub fn failures(self, specs: impl IntoIterator<Item = FailureSpec>) -> Self {
+        specs
+            .into_iter()
+            .fold(self, |m, f| m.failure(f.code, f.doc))
+    }
+    /// Look up a declared failure code.
+    pub fn find_failure(&self, code: &str) -> Option<&FailureSpec> {
+        self.failures.iter().find(|f| f.code == code)
+    }
+
+    /// Add one of the engine's codes unless the leaf declared it: last, `port` before
+    /// `blackboard`.
+    fn implied(&mut self, spec: FailureSpec) {
+        if self.find_failure(spec.code).is_some() {
+            return;
+        }
+        let at = match spec.code {
+            c if c == PORT_FAILURE.code => self
+                .failures
+                .iter()
+                .position(|f| f.code == BLACKBOARD_FAILURE.code),
+            _ => None,
+        };
+        self.failures
+            .insert(at.unwrap_or(self.failures.len()), spec);
     }
     /// Look up a port by name.
     pub fn find_port(&self, name: &str) -> Option<&PortSpec> {
         self.ports.iter().find(|p| p.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn codes(m: &NodeManifest) -> Vec<&str> {
+        m.failures.iter().map(|f| f.code).collect()
+    }
+
+    #[test]
+    fn ports_declare_the_engines_codes_after_the_leafs_own() {
+        let m = NodeManifest::action("A", "")
+            .port(PortSpec::input("x", PortType::Float, ""))
+            .failure("no_tape", "no tape in view")
+            .failure("port", "x is not a distance");
+        assert_eq!(codes(&m), ["no_tape", "port", "blackboard"]);
+        assert_eq!(
+            m.find_failure("port").map(|f| f.doc),
+            Some("x is not a distance")
+        );
+        let out = NodeManifest::action("B", "").port(PortSpec::output("y", PortType::Float, ""));
+        assert_eq!(
+            codes(&out),
+            ["blackboard"],
+            "a written port is never `port`"
+        );
+        assert!(codes(&NodeManifest::action("C", "")).is_empty());
     }
 }

@@ -1,7 +1,7 @@
 //! AlwaysSuccess and AlwaysFailure.
 
 use crate::leaf::{Ctx, Leaf};
-use crate::manifest::NodeManifest;
+use crate::manifest::{NodeManifest, PLAIN_FAILURE};
 use crate::registry::{Registry, RegistryError};
 use crate::status::{NodeResult, Status};
 
@@ -20,7 +20,7 @@ pub(super) fn register<W: ?Sized + 'static>(r: &mut Registry<W>) -> Result<(), R
         |_| Ok(Always(Status::Success)),
     )?;
     r.register(
-        NodeManifest::action("AlwaysFailure", "Fails immediately."),
+        NodeManifest::action("AlwaysFailure", "Fails immediately.").failures([PLAIN_FAILURE]),
         |_| Ok(Always(Status::Failure)),
     )
 }

@@ -1,7 +1,7 @@
 //! CheckBlackboard: succeeds when a key holds an expected value.
 
 use crate::leaf::{Ctx, Leaf};
-use crate::manifest::NodeManifest;
+use crate::manifest::{NodeManifest, PLAIN_FAILURE};
 use crate::registry::{Registry, RegistryError};
 use crate::status::{NodeResult, Status};
 use crate::value::Value;
@@ -33,6 +33,7 @@ pub(super) fn register<W: ?Sized + 'static>(r: &mut Registry<W>) -> Result<(), R
         "CheckBlackboard",
         "Succeeds when `key` holds `expected` (numbers compare by value).",
     )
+    .failure(PLAIN_FAILURE.code, "the key holds another value")
     .ports(CheckBlackboard::specs());
     r.register(m, CheckBlackboard::bind)
 }

@@ -25,3 +25,6 @@ impl<W: ?Sized + 'static> Registry<W> {
         r
     }
 }
+
+#[cfg(test)]
+mod failures_declared;

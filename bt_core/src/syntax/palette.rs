@@ -144,6 +144,7 @@ pub fn builtin_manifests() -> Vec<NodeManifest> {
             is_async: false,
             ports: Vec::new(),
             syntax: Some(syntax),
+            failures: Vec::new(),
         });
     }
     for (name, syntax, doc, is_async) in DECORATORS {
@@ -154,6 +155,7 @@ pub fn builtin_manifests() -> Vec<NodeManifest> {
             is_async: *is_async,
             ports: Vec::new(),
             syntax: Some(syntax),
+            failures: Vec::new(),
         });
     }
     out.push(NodeManifest {
@@ -162,6 +164,7 @@ pub fn builtin_manifests() -> Vec<NodeManifest> {
         doc: "Runs another tree of the file in its own blackboard scope. Remap entries either bind a subtree key to a parent key (\"{parent_key}\") or set it to a literal.",
         is_async: false,
         ports: Vec::new(),
+        failures: Vec::new(),
         syntax: Some("SubTree(\"apply_strip\", {\"pattern\": \"surround\", \"length\": \"{strip_length}\"})"),
     });
     out
