@@ -6,9 +6,11 @@
 //! declares its ports once ([`bt_core::leaf_ports!`]), with their units and the values
 //! they accept; the checks several nodes share are in `checks`.
 //!
-//! Failure codes shared by all skills: `hal` (a device call failed; the text is the HAL
-//! error), `port` (a port value a tree gave cannot be used; the text names the port),
-//! `safety` (the safety envelope stopped or refuses motion). Each node documents its own.
+//! Each node declares the failure codes it can return, with what each means, in its
+//! manifest ([`bt_core::NodeManifest::failure`]; `redress nodes NAME` lists them); the
+//! codes several share (`hal`, `safety`, `stopped`, `unreachable`, `trajectory`) are
+//! declared once in `fail`, and the engine adds `port` and `blackboard` for its ports. A
+//! test reads the sources and checks that a skill declares exactly the codes it returns.
 
 pub mod detach;
 pub mod dressing;
@@ -21,6 +23,8 @@ pub mod tape;
 
 mod checks;
 mod fail;
+#[cfg(test)]
+mod failures_declared;
 #[cfg(test)]
 mod fake;
 mod register;

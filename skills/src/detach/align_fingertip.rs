@@ -15,8 +15,7 @@
 //!
 //! Outputs: the contact point, u, the estimated end E, and the alignment error |C − L|
 //! between where the pad touched and where it aimed (the depth estimate's error along n,
-//! plus tracking). Failure codes: `no_tape` (no tape in view, or no depth under it),
-//! `no_contact`, `unreachable`, `safety`, `stopped`, `hal`, `port`.
+//! plus tracking).
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -342,6 +341,21 @@ pub fn manifest() -> NodeManifest {
          estimated end and the alignment error (mm). Fails with `no_tape` when no tape is \
          in view.",
     )
+    .failure(
+        "no_tape",
+        "no tape in the wrist camera's view, or no depth under its end",
+    )
+    .failure(
+        "no_contact",
+        "no skin within the guarded move below the tape's end",
+    )
+    .failures([
+        fail::SAFETY,
+        fail::UNREACHABLE,
+        fail::STOPPED,
+        fail::TRAJECTORY,
+        fail::HAL,
+    ])
     .asynchronous()
     .ports(Ports::specs())
 }

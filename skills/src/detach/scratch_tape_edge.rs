@@ -21,9 +21,7 @@
 //! Outputs: the effective removal length (ERL, mm: how far from its end the tape is
 //! detached, from the HAL's tape inspection), and the peak and mean force on the surface
 //! while touching it (N, from the F/T sensor). Succeeds when the ERL is at least
-//! `min_erl_mm` (or the robot cannot measure it). Failure codes: `not_lifted`, `no_tape`
-//! (`mp` sees no tape), `policy` (an action that is not finite), `safety`, `unreachable`,
-//! `stopped`, `hal`, `port`.
+//! `min_erl_mm` (or the robot cannot measure it).
 
 use std::path::Path;
 use std::sync::Arc;
@@ -516,6 +514,16 @@ pub fn manifest() -> NodeManifest {
          Writes the effective removal length and the peak and mean force; fails with \
          `not_lifted` below `min_erl_mm`.",
     )
+    .failure(
+        "not_lifted",
+        "the end lifted less than `min_erl_mm`, or the robot cannot measure it",
+    )
+    .failure(
+        "no_tape",
+        "the `mp` policy sees no tape: no camera frame, or no centre line to track",
+    )
+    .failure("policy", "the policy gave an action that is not finite")
+    .failures([fail::SAFETY, fail::UNREACHABLE, fail::STOPPED, fail::HAL])
     .asynchronous()
     .ports(Ports::specs())
 }

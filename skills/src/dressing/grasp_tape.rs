@@ -11,8 +11,7 @@
 //!
 //! The flap's geometry comes from AlignFingertip (`tape_end`, `inward`, `normal`) and
 //! ScratchTapeEdge (`lifted_mm`: a flap shorter than `depth_mm` + 2 mm cannot be pinched
-//! there: `port`). Writes the pinch point (`grip`) and the pull's force. Failure codes:
-//! `miss`, `slip`, `safety`, `unreachable`, `stopped`, `hal`, `port`.
+//! there: `port`). Writes the pinch point (`grip`) and the pull's force.
 //!
 //! GraspTail takes the next strip from a roll on a dispenser: after a cut the roll's new
 //! end hangs from the roll to the blade (`Hal::cutter`), along the direction the tape was
@@ -374,6 +373,9 @@ pub fn manifest() -> NodeManifest {
          must feel `min_pull_force`. Fails with `miss` (nothing between the fingers) or \
          `slip` (the flap came out, or nothing pulls back).",
     )
+    .failure("miss", "thumb and index closed on nothing: no tape between them")
+    .failure("slip", "the tape slipped out of the pinch in the test pull, or the pull felt less than `min_pull_force`")
+    .failures([fail::SAFETY, fail::UNREACHABLE, fail::STOPPED, fail::TRAJECTORY, fail::HAL])
     .asynchronous()
     .ports(FlapPorts::specs())
     .ports(Ports::specs())
@@ -388,6 +390,9 @@ pub fn tail_manifest() -> NodeManifest {
          coming down the tape from beyond the blade, and checks the grasp with a `pull_mm` \
          pull along `normal` that must feel `min_pull_force`. Fails with `miss` or `slip`.",
     )
+    .failure("miss", "thumb and index closed on nothing: no tape between them")
+    .failure("slip", "the tape slipped out of the pinch in the test pull, or the pull felt less than `min_pull_force`")
+    .failures([fail::SAFETY, fail::UNREACHABLE, fail::STOPPED, fail::TRAJECTORY, fail::HAL])
     .asynchronous()
     .ports(TailPorts::specs())
     .ports(Ports::specs())

@@ -11,17 +11,16 @@
 //! control, until s has passed the tape's `length_mm` and the flap has gone slack (the
 //! tape came free; the real front lags the aim when it peels slower), or s is 50 mm past.
 //!
-//! The F/T sensor (zeroed by GraspTape with the flap slack) reads the flap's tension T; the skin feels its
-//! normal part, estimated as T·sin θ. Above 80 % of `skin_load_limit` the node halves the
-//! speed (down to 1 mm/s: the adhesive's peel force falls with the rate) and raises the
-//! angle by 15° (up to 175°: less of T pulls the skin, and Kendall's force falls; the flap
-//! turns at 15°/s), at most every 0.5 s; above the limit it stops advancing until the load
-//! falls, and gives up with `skin_load` after 5 s. When T exceeds 80 % of `force_limit` (the envelope stops at 100 %) the front is
-//! not keeping up with the grip, and the node waits for it. At the end the hand lifts the
-//! dressing 3 cm. Outputs: peak peel force and skin load (estimated, N), removed length
-//! (mm, from the tape inspection where the robot has one) and whether the gauze came off.
-//! Failure codes: `incomplete` (less than the length minus 2 mm came off), `skin_load`,
-//! `safety`, `unreachable`, `stopped`, `hal`, `port`.
+//! The F/T sensor (zeroed by GraspTape with the flap slack) reads the flap's tension T;
+//! the skin feels its normal part, estimated as T·sin θ. Above 80 % of `skin_load_limit`
+//! the node halves the speed (down to 1 mm/s: the adhesive's peel force falls with the
+//! rate) and raises the angle by 15° (up to 175°: less of T pulls the skin, and Kendall's
+//! force falls; the flap turns at 15°/s), at most every 0.5 s; above the limit it stops
+//! advancing until the load falls, and gives up with `skin_load` after 5 s. When T
+//! exceeds 80 % of `force_limit` (the envelope stops at 100 %) the front is not keeping
+//! up with the grip, and the node waits for it. At the end the hand lifts the dressing 3
+//! cm. Outputs: peak peel force and skin load (estimated, N), removed length (mm, from
+//! the tape inspection where the robot has one) and whether the gauze came off.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -360,6 +359,12 @@ pub fn manifest() -> NodeManifest {
          skin load nears `skin_load_limit`, gives up with `skin_load` above it; writes the \
          peak peel force and skin load, the removed length and whether the gauze came off.",
     )
+    .failure("incomplete", "less than `length_mm` minus 2 mm came off")
+    .failure(
+        "skin_load",
+        "the estimated skin load stayed above `skin_load_limit` at the slowest, steepest peel",
+    )
+    .failures([fail::SAFETY, fail::UNREACHABLE, fail::STOPPED, fail::HAL])
     .asynchronous()
     .ports(Ports::specs())
 }

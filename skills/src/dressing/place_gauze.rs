@@ -3,11 +3,10 @@
 //! The skin is scanned for its normal n at `at` (the wound, e.g. ScanWound's `at`); the
 //! gripper arm brings the pad, pads facing the skin (tool z = −n), 5 cm above the wound,
 //! comes down along −n at 1 cm/s until the pad is `release_mm` above the scanned skin,
-//! opens, and backs off 5 cm. Where the robot can inspect the result (the simulator's tape
-//! inspection stands for a look by the scene camera), it writes the pad's offset from the
-//! wound (mm), its tilt (°) and the share lying flat, and fails with `misplaced` when the
-//! offset exceeds `max_offset_mm` or less than 80 % lies flat. Failure codes: `misplaced`,
-//! `scan`, `unreachable`, `safety`, `stopped`, `hal`, `port`.
+//! opens, and backs off 5 cm. Where the robot can inspect the result (the simulator's
+//! tape inspection stands for a look by the scene camera), it writes the pad's offset
+//! from the wound (mm), its tilt (°) and the share lying flat, and fails with `misplaced`
+//! when the offset exceeds `max_offset_mm` or less than 80 % lies flat.
 
 use std::sync::Arc;
 
@@ -189,6 +188,18 @@ pub fn manifest() -> NodeManifest {
          offset from the wound, its tilt and the share lying flat; fails with `misplaced` \
          beyond `max_offset_mm` or under 80 % flat.",
     )
+    .failure(
+        "misplaced",
+        "the pad lies more than `max_offset_mm` from the wound, or less than 80 % of it lies flat",
+    )
+    .failure("scan", "the skin scan failed")
+    .failures([
+        fail::SAFETY,
+        fail::UNREACHABLE,
+        fail::STOPPED,
+        fail::TRAJECTORY,
+        fail::HAL,
+    ])
     .asynchronous()
     .ports(Ports::specs())
 }

@@ -1,9 +1,5 @@
 //! MoveHand: move the dexterous hand's fingers to target angles (open it, close a pinch)
 //! and wait until they are there.
-//!
-//! Failure codes: `timeout` (the fingers did not reach their targets in time: blocked by
-//! an object, or by their force limits), `sensor` (the hand reports a fault), `hal`,
-//! `port`.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -121,6 +117,9 @@ pub fn manifest() -> NodeManifest {
          `timeout` when they are not there after `timeout` (blocked, or stopped by a force \
          limit), `sensor` on a hand fault. A halt leaves the targets as they are.",
     )
+    .failure("timeout", "the fingers are not within `tolerance` of their targets after `timeout` (blocked, or held by a force limit)")
+    .failure("sensor", "the hand reports a fault")
+    .failures([fail::HAL])
     .asynchronous()
     .ports(Ports::specs())
 }

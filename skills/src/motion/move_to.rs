@@ -2,12 +2,6 @@
 //!
 //! The node commands the whole motion once, in `on_start`, and then only polls the arm's
 //! progress: the control loop runs in the backend, never in the tree.
-//!
-//! Failure codes: `port` (a port value is unusable), `hal` (a device call failed),
-//! `safety` (a safety fault is active at the start, or the envelope stopped the motion),
-//! `unreachable` (the arm cannot reach the target), `no_contact` (a guarded move reached
-//! the target without feeling the contact force), `stopped` (another command stopped or
-//! replaced the motion), `trajectory` (the straight line could not be built).
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -284,6 +278,8 @@ pub fn manifest() -> NodeManifest {
          (`no_contact`) or the motion is stopped (`stopped`). A halt holds the arm where \
          it is.",
     )
+    .failure("no_contact", "a guarded move reached the target without feeling `until_force`")
+    .failures([fail::SAFETY, fail::UNREACHABLE, fail::STOPPED, fail::TRAJECTORY, fail::HAL])
     .asynchronous()
     .ports(Ports::specs())
 }

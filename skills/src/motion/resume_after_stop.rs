@@ -68,6 +68,10 @@ pub fn manifest() -> NodeManifest {
          of the force sensing that has passed, the arms still, the hand off the skin by its \
          own force estimate and the F/T agreeing), else fails with `safety`.",
     )
+    .failure(
+        "safety",
+        "the robot stays stopped after `wait` (the text gives the envelope's reason)",
+    )
     .asynchronous()
     .ports(Ports::specs())
 }

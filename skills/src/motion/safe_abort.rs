@@ -247,6 +247,11 @@ pub fn manifest() -> NodeManifest {
          backs both straight up by `retreat_mm` together, the gripper keeping what it holds, \
          and fails with `aborted`: `reason` (for a procedure that cannot go on).",
     )
+    .failure(
+        "aborted",
+        "always, once the arms are clear: `reason`, and how the abort went",
+    )
+    .failures([fail::HAL])
     .asynchronous()
     .ports(Ports::specs())
 }

@@ -11,8 +11,6 @@
 //! normal and its inward direction: a blade is an edge across the tape's whole width, so
 //! where along it the end lies is no reason to pull sideways (and a sideways pull turns
 //! the gripper that later takes the span about its axis, towards its wrist's limit).
-//! Failure codes: `port` (the point is at the blade, or the normal runs along inward),
-//! `hal`.
 
 use std::sync::Arc;
 
@@ -71,6 +69,11 @@ pub fn manifest() -> NodeManifest {
          dispenser's blade, in the plane of the tape's `normal` and `inward`: the line \
          along which pulled tape lies across the blade.",
     )
+    .failure(
+        "port",
+        "the point is at the blade, or `normal` runs along `inward`",
+    )
+    .failures([fail::HAL])
     .ports(AimAtBlade::specs())
 }
 

@@ -1,8 +1,7 @@
 //! CutTape: cut the tape on the dispenser's blade.
 //!
 //! The tape must lie across the blade (the pull and the gripper's grip put it there).
-//! Fails with `no_tape` when none does; writes where the blade is. Failure codes:
-//! `no_tape`, `hal`.
+//! Fails with `no_tape` when none does; writes where the blade is.
 
 use std::sync::Arc;
 
@@ -47,6 +46,8 @@ pub fn manifest() -> NodeManifest {
         "Cuts the tape on the dispenser's blade; fails with `no_tape` when no tape lies \
          across it.",
     )
+    .failure("no_tape", "no tape lies across the blade")
+    .failures([fail::HAL])
     .ports(CutTape::specs())
 }
 

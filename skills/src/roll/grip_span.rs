@@ -1,10 +1,9 @@
 //! GripSpan: the gripper takes the tape span between the hand and the roll.
 //!
-//! The gripper opens, its arm brings the pads from 3 cm above to the point
-//! `from + along·distance_mm` on the span (e.g. from the tape's end on the roll, out along
-//! the span), tool z down and x along the span, and closes with `force` N, giving the
-//! fingers half a second: the strip's far end for the cut, and later for placement. Failure codes: `not_closed`,
-//! `unreachable`, `safety`, `stopped`, `hal`, `port`.
+//! The gripper opens, its arm brings the pads from 3 cm above to the point `from +
+//! along·distance_mm` on the span (e.g. from the tape's end on the roll, out along the
+//! span), tool z down and x along the span, and closes with `force` N, giving the fingers
+//! half a second: the strip's far end for the cut, and later for placement.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -140,6 +139,14 @@ pub fn manifest() -> NodeManifest {
         "The gripper takes the tape span at `from` + `along`·`distance_mm` (pads from \
          above, x along the span) and closes with `force` N.",
     )
+    .failure("not_closed", "the gripper did not close on the span")
+    .failures([
+        fail::SAFETY,
+        fail::UNREACHABLE,
+        fail::STOPPED,
+        fail::TRAJECTORY,
+        fail::HAL,
+    ])
     .asynchronous()
     .ports(Ports::specs())
 }

@@ -1,12 +1,11 @@
 //! PullTape: pull the tape the hand pinches off its roll, by a length, along a direction.
 //!
 //! The hand's tool moves `length_mm` along `direction` at `speed_mm_s` under position
-//! control (the roll turns on its spindle and the tape unwinds). At the end the F/T sensor
-//! must feel the tape pull back with at least `min_tension` N and the pinch must still
-//! feel the tape; otherwise `slack` (the tape came out of the pinch, or is not attached).
-//! The envelope's limit is `force_limit` for the pull. Writes the length pulled (the
-//! tool's travel, mm) and the tension at the end. Failure codes: `slack`, `safety`,
-//! `unreachable`, `stopped`, `hal`, `port`.
+//! control (the roll turns on its spindle and the tape unwinds). At the end the F/T
+//! sensor must feel the tape pull back with at least `min_tension` N and the pinch must
+//! still feel the tape; otherwise `slack` (the tape came out of the pinch, or is not
+//! attached). The envelope's limit is `force_limit` for the pull. Writes the length
+//! pulled (the tool's travel, mm) and the tension at the end.
 
 use std::sync::Arc;
 
@@ -111,6 +110,11 @@ pub fn manifest() -> NodeManifest {
         "Pulls the tape the hand pinches off its roll: `length_mm` along `direction` at \
          `speed_mm_s`; fails with `slack` when the tape does not pull back at the end.",
     )
+    .failure(
+        "slack",
+        "the tape does not pull back at the end: nothing held, or it slipped out",
+    )
+    .failures([fail::SAFETY, fail::UNREACHABLE, fail::STOPPED, fail::HAL])
     .asynchronous()
     .ports(Ports::specs())
 }

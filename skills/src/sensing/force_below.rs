@@ -1,8 +1,4 @@
 //! ForceBelow: a guard on the contact force measured by the wrist force/torque sensor.
-//!
-//! Failure codes: `force` (the force is at or above the limit; the text gives both),
-//! `sensor` (the sensor is stale or faulty, so its reading cannot vouch for anything),
-//! `hal` (no sensor), `port` (a limit that is not a positive force).
 
 use bt_core::{Ctx, Failure, Leaf, NodeManifest, NodeResult, Registry, RegistryError, Status};
 
@@ -55,6 +51,15 @@ pub fn manifest() -> NodeManifest {
          sensor is stale or faulty (`sensor`). Put it first in a ReactiveSequence to guard \
          a motion.",
     )
+    .failure(
+        "force",
+        "the measured force is at or above `limit` (the text gives both)",
+    )
+    .failure(
+        "sensor",
+        "the F/T sensor is stale or faulty: its reading vouches for nothing",
+    )
+    .failures([fail::HAL])
     .ports(ForceBelow::specs())
 }
 

@@ -4,9 +4,6 @@
 //! where the camera's optical axis (its z axis) first meets the scanned skin. The point is
 //! on the *scanned* surface, which differs from the true one by the scanner's
 //! reconstruction error: motions that end on the skin should be guarded, not trusted.
-//!
-//! Failure codes: `hal` (no camera or scanner, or the scan failed), `sensor` (the scanner
-//! reports it is not healthy), `scan` (the optical axis misses the scanned skin), `port`.
 
 use std::sync::Arc;
 
@@ -111,6 +108,12 @@ pub fn manifest() -> NodeManifest {
          The point is on the scanned skin, which is off the true skin by the scanner's \
          error: end motions onto it with a guarded MoveTo.",
     )
+    .failure(
+        "scan",
+        "the scene camera's optical axis does not meet the scanned skin",
+    )
+    .failure("sensor", "the scanner reports it is not healthy")
+    .failures([fail::HAL])
     .ports(ScanWound::specs())
 }
 

@@ -9,11 +9,6 @@
 //!    them with the strategy's control mode.
 //! 4. Let go (gripper open, hand open), back both tools off along the skin normal, and
 //!    read the strip's report from the tape inspection.
-//!
-//! Failure codes: `plan` (Algorithm 1 failed on the scan), `trajectory` (the plan could
-//! not be timed), `unreachable` (an arm cannot follow its path; names the arm and
-//! waypoint), `safety`, `stopped`, `coverage` (placed, but below `min_coverage`; the
-//! metrics are written first), `hal`, `port`.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -406,6 +401,18 @@ pub fn manifest() -> NodeManifest {
          direction, keeping the tape taut). Fails with `coverage` when the strip is \
          placed but covers less than `min_coverage`.",
     )
+    .failure("plan", "Algorithm 1 failed on the scan")
+    .failure(
+        "coverage",
+        "placed, but covering less than `min_coverage` (the metrics are written first)",
+    )
+    .failures([
+        fail::SAFETY,
+        fail::UNREACHABLE,
+        fail::STOPPED,
+        fail::TRAJECTORY,
+        fail::HAL,
+    ])
     .asynchronous()
     .ports(Ports::specs())
 }

@@ -4,9 +4,6 @@
 //! The gripper arm moves away from the hand arm along the line between their grip points
 //! with a guarded move that ends when the tape's pull along that line reaches `tension`
 //! (the arm's external-force estimate sees the tape); the hand arm holds still.
-//!
-//! Failure codes: `no_tension` (the grips got `max_length` apart without feeling the tape:
-//! nothing is held, or the tape slipped), `safety`, `stopped`, `hal`, `port`.
 
 use bt_core::{
     Ctx, Failure, Leaf, NodeManifest, NodeResult, Range, Registry, RegistryError, Status,
@@ -140,6 +137,11 @@ pub fn manifest() -> NodeManifest {
          `tension`, and `length` is then the distance between the grip points (the paper's \
          method). Fails with `no_tension` when nothing pulls within `max_length`.",
     )
+    .failure(
+        "no_tension",
+        "the grips got `max_length` apart without feeling the tape: nothing held, or it slipped",
+    )
+    .failures([fail::SAFETY, fail::STOPPED, fail::HAL])
     .asynchronous()
     .ports(Ports::specs())
 }

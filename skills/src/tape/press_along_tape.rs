@@ -8,8 +8,6 @@
 //! presses with about `force` whatever the scan's error; the envelope's limit still caps
 //! it. The fingertip travels to 2 cm above the strip's start, descends, runs to its end
 //! and lifts off.
-//!
-//! Failure codes: `plan`, `unreachable`, `safety`, `stopped`, `trajectory`, `hal`, `port`.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -292,6 +290,17 @@ pub fn manifest() -> NodeManifest {
          fingertip goes down onto the skin; adhered tape bonds more strongly; wrinkles \
          stay. Writes the strip's coverage and removal-force estimate after the pass.",
     )
+    .failure(
+        "plan",
+        "the strip's line could not be planned again on the fresh scan",
+    )
+    .failures([
+        fail::SAFETY,
+        fail::UNREACHABLE,
+        fail::STOPPED,
+        fail::TRAJECTORY,
+        fail::HAL,
+    ])
     .asynchronous()
     .ports(Ports::specs())
 }

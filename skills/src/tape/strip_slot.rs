@@ -11,8 +11,7 @@
 //!   around a hip wound); slots go +across, +along, −across, −along.
 //!
 //! The planner puts the strip's middle at the skin point closest to `at`, so `at` need
-//! not lie on the skin. Failure codes: `port` (unknown pattern, slot out of range, a
-//! direction that is vertical).
+//! not lie on the skin.
 
 use std::sync::Arc;
 
@@ -164,6 +163,10 @@ pub fn manifest() -> NodeManifest {
          wound), \"surround\" (four strips framing a `gauze_mm` square pad; slots +across, \
          +along, −across, −along). Offsets are horizontal; BimanualPlace puts the strip's \
          middle at the skin point closest to `at`.",
+    )
+    .failure(
+        "port",
+        "an unknown pattern, a slot out of range, or a vertical direction",
     )
     .ports(StripSlot::specs())
 }
