@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use bt_core::{NodeKind, NodeManifest, PortDirection, PortSpec};
+use bt_core::{FailureSpec, NodeKind, NodeManifest, PortDirection, PortSpec};
 
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Format, Io};
@@ -73,6 +73,7 @@ fn write_text(palette: &[NodeManifest], out: &mut dyn Write) -> std::io::Result<
             }
             writeln!(out, "    {}", m.doc)?;
             write_ports(&m.ports, out)?;
+            write_failures(&m.failures, out)?;
         }
     }
     Ok(())
@@ -110,6 +111,19 @@ fn write_ports(ports: &[PortSpec], out: &mut dyn Write) -> std::io::Result<()> {
             out,
             "      {name:<w0$}  {dir:<w1$}  {ty:<w2$}  {need:<w3$}  {doc}"
         )?;
+    }
+    Ok(())
+}
+
+/// The codes a leaf's failures carry, each with what it means.
+fn write_failures(failures: &[FailureSpec], out: &mut dyn Write) -> std::io::Result<()> {
+    if failures.is_empty() {
+        return Ok(());
+    }
+    let width = failures.iter().map(|f| f.code.len()).max().unwrap_or(0);
+    writeln!(out, "    failure codes:")?;
+    for f in failures {
+        writeln!(out, "      {:<width$}  {}", f.code, f.doc)?;
     }
     Ok(())
 }

@@ -623,3 +623,108 @@ fn plan_rejects_bad_input_with_exit_2() {
     assert_eq!(code(&o), 1, "along the normal: no plan\n{}", all(&o));
     assert!(stdout(&o).contains("no plan:"), "{}", all(&o));
 }
+
+#[test]
+fn nodes_name_shows_one_node_with_its_failure_codes_and_choices() {
+    let o = redress(&["nodes", "MoveTo"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let out = stdout(&o);
+    assert!(out.contains("  MoveTo  (async)"), "{out}");
+    assert!(!out.contains("PullTape"), "one node only: {out}");
+    assert!(out.contains("\"hand\" or \"gripper\""), "{out}");
+    let codes = out
+        .split("failure codes:")
+        .nth(1)
+        .expect("a failure code table");
+    for line in [
+        "no_contact   a guarded move reached the target without feeling `until_force`",
+        "unreachable  an arm cannot reach or follow the path",
+        "port         an input cannot be used",
+        "blackboard   a port's key holds nothing yet",
+    ] {
+        assert!(codes.contains(line), "{line:?} missing:\n{out}");
+    }
+
+    let o = redress(&["nodes", "MoveTo", "--format", "json"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    let m = &v[0];
+    let codes: Vec<&str> = m["failures"]
+        .as_array()
+        .expect("failures")
+        .iter()
+        .filter_map(|f| f["code"].as_str())
+        .collect();
+    assert_eq!(
+        codes,
+        [
+            "no_contact",
+            "safety",
+            "unreachable",
+            "stopped",
+            "trajectory",
+            "hal",
+            "port",
+            "blackboard"
+        ]
+    );
+    assert!(m["failures"][0]["doc"].is_string());
+    let arm = m["ports"]
+        .as_array()
+        .and_then(|p| p.iter().find(|p| p["name"] == "arm"))
+        .expect("the arm port");
+    assert_eq!(arm["choices"], serde_json::json!(["hand", "gripper"]));
+}
+
+/// The README's table of skills lists each skill's failure codes as its manifest
+/// declares them (the engine's `blackboard` aside, which every skill with ports has).
+#[test]
+fn the_readme_lists_each_skills_declared_failure_codes() {
+    let readme = std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR")))
+        .expect("the README reads");
+    let table = readme
+        .split("\n## Skills\n")
+        .nth(1)
+        .and_then(|s| s.split("\n\n").find(|p| p.starts_with("| skill |")))
+        .expect("the skills table");
+    let registry = redress::registry();
+    let mut rows = 0;
+    for row in table.lines().skip(2) {
+        let cells: Vec<&str> = row.split(" | ").collect();
+        let name = cells[0]
+            .trim_start_matches("| `")
+            .split('`')
+            .next()
+            .expect("a name");
+        // The codes, without what the parentheses say about them.
+        let mut cell = String::new();
+        let mut depth = 0;
+        for c in cells.last().expect("a codes cell").chars() {
+            match c {
+                '(' => depth += 1,
+                ')' => depth -= 1,
+                c if depth == 0 => cell.push(c),
+                _ => {}
+            }
+        }
+        let listed: Vec<&str> = cell.split('`').skip(1).step_by(2).collect();
+        let declared: Vec<&str> = registry
+            .get(name)
+            .unwrap_or_else(|| panic!("{name} is not a skill"))
+            .manifest
+            .failures
+            .iter()
+            .map(|f| f.code)
+            .filter(|c| *c != "blackboard")
+            .collect();
+        let (mut a, mut b) = (listed.clone(), declared.clone());
+        a.sort_unstable();
+        b.sort_unstable();
+        assert_eq!(
+            a, b,
+            "{name}: the README lists {listed:?}, the manifest {declared:?}"
+        );
+        rows += 1;
+    }
+    assert_eq!(rows, 20, "every skill has its row");
+}
