@@ -37,6 +37,25 @@ pub enum RecordError {
         /// What gave it away.
         why: String,
     },
+    /// A run recording of another format than this build's.
+    #[error(
+        "{path}: a run recording of format {found}; this build reads format {}: record the run again with this build",
+        super::meta::FORMAT
+    )]
+    Format {
+        /// The file.
+        path: String,
+        /// The format its `redress.run` names.
+        found: String,
+    },
+    /// A run recording whose metadata or messages do not say what they should.
+    #[error("{path}: {what}; expected a run recording written by `redress run`")]
+    Malformed {
+        /// The file.
+        path: String,
+        /// Which record, and what it lacks.
+        what: String,
+    },
     /// The file is MCAP, but not a run recording this build can read.
     #[error("{path}: an MCAP file, but not a run recording of `redress run` ({why})")]
     NotRecording {

@@ -110,6 +110,8 @@ pub(crate) fn metadata(
                 "kind": kind,
                 "name": n.name,
                 "location": n.location,
+                "parent": n.parent.map(|p| p.index()),
+                "children": n.children.iter().map(|c| c.index()).collect::<Vec<_>>(),
             });
             (format!("{i:06}"), v.to_string())
         })

@@ -7,6 +7,7 @@
 //! | --- | --- | --- |
 //! | `/bt/transitions` | `redress.bt.Transition` | every node status transition: `{time, node, path, name, type, kind, from, to}`; in a State Transitions panel plot `/bt/transitions{path=="…"}.to` |
 //! | `/bt/active` | `redress.bt.Active` | the running leaves, after each tick that changed them: `leaf` (the first) and `leaves`; plot `/bt/active.leaf` for the procedure's timeline |
+//! | `/bt/failures` | `redress.bt.Failure` | every failure that started at a node (a leaf, a decorator that gave up), retried or not: `{time, node, path, name, type, kind, code, message}` |
 //! | `/log` | `foxglove.Log` | the tree's log lines (name = node path, file and line of the node) and the safety envelope's events |
 //! | `/safety` | `redress.SafetyEvent` | each safety envelope event |
 //! | `/ft/wrench` | `redress.Wrench` | the F/T sensor's wrench (sensor frame), every 10 ms |
@@ -23,10 +24,11 @@
 //!
 //! Metadata records: `redress.run` (command, procedure, tree, seed, scenario, version),
 //! `redress.files` (the text of the tree file and its includes), `redress.hashes` (their
-//! FNV-1a 64-bit hashes), `redress.nodes` (every node: path, type, kind, label, location)
-//! and, at the end, `redress.end`. Only `redress.end` holds wall-clock figures (how long
-//! the run and the recording itself took); everything else depends on the run alone, so
-//! two runs of one scenario and seed record the same messages, byte for byte.
+//! FNV-1a 64-bit hashes), `redress.nodes` (every node: path, type, kind, label, location,
+//! parent and children) and, at the end, `redress.end`. Only `redress.end` holds
+//! wall-clock figures (how long the run and the recording itself took); everything else
+//! depends on the run alone, so two runs of one scenario and seed record the same
+//! messages, byte for byte. [`trace`] reads back what the tree did.
 //!
 //! The file is written in chunks that end every second of robot time and are flushed
 //! to the operating system as they end: a run that is killed loses at most its last
@@ -44,9 +46,11 @@ mod sampler;
 mod scene;
 pub mod schemas;
 mod shared;
+pub mod trace;
 mod writer;
 
 pub use error::RecordError;
+pub(crate) use meta::kind_name;
 pub use meta::{
     FORMAT, META_END, META_FILES, META_HASHES, META_NODES, META_RUN, PROFILE, RunMeta,
     default_path, fnv1a64,

@@ -102,17 +102,7 @@ impl Observer for RecordObserver {
         buf.push_str(r#"{"time":"#);
         seconds(buf, t.time);
         buf.push(',');
-        match row {
-            Some(r) => buf.push_str(&r.fields),
-            // A node the table does not know (cannot happen with the tree's own nodes).
-            None => {
-                buf.push_str(&format!(r#""node":{},"path":"#, t.node.index()));
-                json::string(buf, t.path);
-                buf.push_str(r#","name":"","type":"#);
-                json::string(buf, t.node_type);
-                buf.push_str(r#","kind":"""#);
-            }
-        }
+        node_fields(buf, row, t.node, t.path, t.node_type);
         buf.push_str(r#","from":""#);
         buf.push_str(status(t.from));
         buf.push_str(r#"","to":""#);
@@ -137,14 +127,39 @@ impl Observer for RecordObserver {
     }
 
     // A failure's reason is kept by the tree only for the last one: the recording keeps
-    // every one (retried steps, the cause of an abort) as an error line.
+    // every one (retried steps, the cause of an abort), with its code on `/bt/failures`
+    // and as an error line.
     fn on_failure(&mut self, time: Duration, node: NodeId, path: &str, reason: &Failure) {
+        self.failure(time, node, path, reason);
         let message = format!("failed: [{}] {}", reason.code, reason.message);
         self.log(time, node, path, 4, &message);
     }
 }
 
 impl RecordObserver {
+    /// A `redress.bt.Failure` message of `node`.
+    fn failure(&mut self, time: Duration, node: NodeId, path: &str, reason: &Failure) {
+        let started = Instant::now();
+        let mut guard = lock(&self.shared);
+        let s = &mut *guard;
+        if !s.sink.is_open() {
+            return;
+        }
+        let buf = &mut s.buf;
+        buf.clear();
+        buf.push_str(r#"{"time":"#);
+        seconds(buf, time);
+        buf.push(',');
+        node_fields(buf, self.nodes.rows.get(node.index()), node, path, "");
+        buf.push_str(r#","code":"#);
+        json::string(buf, &reason.code);
+        buf.push_str(r#","message":"#);
+        json::string(buf, &reason.message);
+        buf.push('}');
+        s.sink.write(Topic::Failures, nanos(time), s.buf.as_bytes());
+        s.cost += started.elapsed();
+    }
+
     /// A `foxglove.Log` line of `node` at `level` (2 info, 4 error).
     fn log(&mut self, time: Duration, node: NodeId, path: &str, level: u8, message: &str) {
         let started = Instant::now();
@@ -159,6 +174,21 @@ impl RecordObserver {
         log_line(buf, nanos(time), level, message, row, path);
         s.sink.write(Topic::Log, nanos(time), s.buf.as_bytes());
         s.cost += started.elapsed();
+    }
+}
+
+/// `"node":N,"path":..,"name":..,"type":..,"kind":..` of a node, from its row; a node the
+/// table does not know (cannot happen with the tree's own nodes) by its id, path and type.
+fn node_fields(buf: &mut String, row: Option<&NodeRow>, node: NodeId, path: &str, ty: &str) {
+    match row {
+        Some(r) => buf.push_str(&r.fields),
+        None => {
+            buf.push_str(&format!(r#""node":{},"path":"#, node.index()));
+            json::string(buf, path);
+            buf.push_str(r#","name":"","type":"#);
+            json::string(buf, ty);
+            buf.push_str(r#","kind":"""#);
+        }
     }
 }
 

@@ -14,6 +14,8 @@ pub enum Topic {
     Transitions,
     /// The leaves running after each tick that changed them (`redress.bt.Active`).
     Active,
+    /// Every failure that started at a node, with its code (`redress.bt.Failure`).
+    Failures,
     /// Log lines of the tree and the safety envelope (`foxglove.Log`).
     Log,
     /// Safety envelope events (`redress.SafetyEvent`).
@@ -44,9 +46,10 @@ pub enum Topic {
 
 impl Topic {
     /// Every channel, in the order they are added to a file.
-    pub const ALL: [Topic; 15] = [
+    pub const ALL: [Topic; 16] = [
         Topic::Transitions,
         Topic::Active,
+        Topic::Failures,
         Topic::Log,
         Topic::Safety,
         Topic::Wrench,
@@ -67,6 +70,7 @@ impl Topic {
         match self {
             Topic::Transitions => "/bt/transitions",
             Topic::Active => "/bt/active",
+            Topic::Failures => "/bt/failures",
             Topic::Log => "/log",
             Topic::Safety => "/safety",
             Topic::Wrench => "/ft/wrench",
@@ -88,6 +92,7 @@ impl Topic {
         match self {
             Topic::Transitions => "redress.bt.Transition",
             Topic::Active => "redress.bt.Active",
+            Topic::Failures => "redress.bt.Failure",
             Topic::Log => "foxglove.Log",
             Topic::Safety => "redress.SafetyEvent",
             Topic::Wrench => "redress.Wrench",
@@ -114,6 +119,20 @@ impl Topic {
                     "time": num("Robot time, s"),
                     "leaf": text("The first running leaf's path (empty when none runs)"),
                     "leaves": {"type": "array", "items": {"type": "string"}, "description": "Every running leaf's path"},
+                }),
+            ),
+            Topic::Failures => object(
+                "redress.bt.Failure",
+                "A failure that started at a node (a leaf that failed, a decorator that gave up), retried or not",
+                json!({
+                    "time": num("Robot time of the tick, s"),
+                    "node": {"type": "integer", "description": "Node id"},
+                    "path": text("Full path of the node"),
+                    "name": text("The node's `Named` label, or its type"),
+                    "type": text("Node type"),
+                    "kind": text("action, condition, control, decorator or subtree"),
+                    "code": text("The failure's code, one its node type declares (`redress nodes TYPE`)"),
+                    "message": text("The failure's reason in words"),
                 }),
             ),
             Topic::Log => object(

@@ -127,7 +127,7 @@ fn a_recording_holds_the_tree_its_transitions_logs_series_and_scene() {
     for t in Topic::ALL {
         let wanted = !matches!(
             t,
-            Topic::SceneTapes | Topic::SceneGauze | Topic::SceneEdge | Topic::Log
+            Topic::SceneTapes | Topic::SceneGauze | Topic::SceneEdge | Topic::Log | Topic::Failures
         );
         if wanted {
             assert!(
