@@ -27,6 +27,9 @@ pub enum Error {
     /// A run recording cannot be written or read: the file, and what was expected.
     #[error("{0}")]
     Record(#[from] crate::record::RecordError),
+    /// Coverage cannot be measured from the recordings given: which file, and why.
+    #[error("{0}")]
+    Coverage(#[from] crate::coverage::CoverageError),
     /// The robot refused a setting (a non-positive force ceiling, say).
     #[error("the robot refused: {0}")]
     Hal(#[from] hal::HalError),

@@ -4,12 +4,13 @@
 //! generic engine `bt_core`; this crate decides which leaves exist ([`registry`]: the
 //! built-ins and the [`skills`]), what they act on and how a run goes ([`run`]: the robot
 //! behind the safety envelope, the tick loop, steps, the report), what a clinician
-//! chooses from ([`catalog`]), how runs are kept ([`record`]), how batches of simulated
+//! chooses from ([`catalog`]), how runs are kept ([`record`]) and which branches they exercised ([`coverage`]), how batches of simulated
 //! trials become the paper's tables ([`eval`]) and demonstrations ([`demos`]); [`cli`]
 //! parses arguments and prints.
 
 pub mod catalog;
 pub mod cli;
+pub mod coverage;
 pub mod demos;
 pub mod error;
 pub mod eval;

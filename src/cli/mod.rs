@@ -1,6 +1,7 @@
 //! The `redress` command line: argument definitions and dispatch, one module per subcommand.
 
 mod batch;
+mod coverage;
 mod demos;
 pub mod diagnostics;
 mod error;
@@ -58,6 +59,8 @@ enum Command {
     Train(train::Args),
     /// Print a run's timeline and summary from its recording.
     Inspect(inspect::Args),
+    /// Report which nodes, branches, recoveries and failure codes recorded runs exercised.
+    Coverage(coverage::Args),
 }
 
 /// Run the command line of this process.
@@ -122,5 +125,6 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Demos(a) => demos::run(&a, io),
         Command::Train(a) => train::run(&a, io),
         Command::Inspect(a) => inspect::run(&a, io),
+        Command::Coverage(a) => coverage::run(&a, io),
     }
 }

@@ -9,6 +9,7 @@ mod fuzz_harness;
 
 mod bad_input;
 mod commands;
+mod coverage;
 mod eval_args;
 mod fuzz_inputs;
 mod real_hal;
