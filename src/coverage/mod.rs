@@ -15,6 +15,8 @@
 //!
 //! [`text`] and [`html`] draw it for people; it serialises to JSON for tools.
 
+mod branches;
+mod build;
 mod error;
 pub mod html;
 pub mod places;
@@ -30,7 +32,7 @@ use bt_core::NodeManifest;
 
 pub use error::CoverageError;
 pub use report::{
-    Child, CodeCoverage, Coverage, NodeCoverage, Recovery, Summary, TreeCoverage, TreeFile,
+    Child, CodeCoverage, Coverage, NodeCoverage, Place, Recovery, Summary, TreeCoverage, TreeFile,
 };
 use tally::Tally;
 
@@ -88,7 +90,7 @@ pub fn coverage(
     Ok(Coverage {
         trees: groups
             .into_iter()
-            .map(|(_, t, tally, files)| TreeCoverage::new(t, &tally, files, &palette))
+            .map(|(_, t, tally, files)| build::tree_coverage(t, &tally, files, &palette))
             .collect(),
     })
 }

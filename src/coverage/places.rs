@@ -3,24 +3,7 @@
 //! untested. A place written once and expanded several times (a subtree used twice) is
 //! one place: its instances add up.
 
-use serde::Serialize;
-
-use super::report::NodeCoverage;
-
-/// A place that wants a test.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct Place {
-    /// Where it is written, `file:line:column`.
-    pub location: String,
-    /// The node written there: its name and type.
-    pub node: String,
-    /// What no run did there.
-    pub why: String,
-    /// Nodes it leaves untested, over all its instances.
-    pub untested: usize,
-    /// The paths of its instances.
-    pub instances: Vec<String>,
-}
+use super::report::{NodeCoverage, Place};
 
 /// Every place that wants a test, most untested nodes first.
 pub fn least_covered(nodes: &[NodeCoverage]) -> Vec<Place> {
