@@ -707,6 +707,7 @@ fn the_foxglove_layout_names_only_topics_and_fields_a_recording_holds() {
             );
         }
     }
+}
 
 #[test]
 fn nodes_name_shows_one_node_with_its_failure_codes_and_choices() {
