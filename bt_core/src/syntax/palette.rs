@@ -159,7 +159,7 @@ pub fn builtin_manifests() -> Vec<NodeManifest> {
     out.push(NodeManifest {
         name: "SubTree",
         kind: NodeKind::SubTree,
-        doc: "Runs another tree of the file in its own blackboard scope. Remap entries either bind a subtree key to a parent key (\"{parent_key}\") or set it to a literal.",
+        doc: "Runs another tree of the file in its own blackboard scope. Each entry sets one of the ports the tree declares (`ports: {..}`; any key it uses, if it declares none): bound to a parent key (\"{parent_key}\"), or an in-port set to a literal.",
         is_async: false,
         ports: Vec::new(),
         syntax: Some("SubTree(\"apply_strip\", {\"pattern\": \"surround\", \"length\": \"{strip_length}\"})"),

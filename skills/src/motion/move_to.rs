@@ -539,7 +539,7 @@ mod tests {
         for (ports, needle) in [
             (
                 r#""position": [0.5, 0.1, 0.3], "arm": "elbow""#,
-                r#"port 'arm': unknown arm "elbow": use "hand" or "gripper""#,
+                r#"port `arm` of `MoveTo`: unknown arm "elbow": use "hand" or "gripper""#,
             ),
             (
                 r#""position": [0.5, 0.1]"#,
@@ -548,16 +548,16 @@ mod tests {
             (r#""position": [0.5, 0.1, 0.3], "rpy": [0.0]"#, "port 'rpy'"),
             (
                 r#""position": [0.5, 0.1, 0.3], "speed": 0.9"#,
-                "port 'speed': must be a speed in (0, 0.5] m/s, got 0.9",
+                "port `speed` of `MoveTo`: must be a speed in (0, 0.5] m/s, got 0.9",
             ),
-            (r#""position": [0.5, 0.1, 0.3], "speed": 0"#, "port 'speed'"),
+            (r#""position": [0.5, 0.1, 0.3], "speed": 0"#, "port `speed`"),
             (
                 r#""position": [0.5, 0.1, 0.3], "mode": "stiff""#,
-                r#"port 'mode': unknown mode "stiff": use "position" or "impedance""#,
+                r#"port `mode` of `MoveTo`: unknown mode "stiff": use "position" or "impedance""#,
             ),
             (
                 r#""position": [0.5, 0.1, 0.3], "until_force": -1.0"#,
-                "port 'until_force': must be a force in (0, 220] N, got -1",
+                "port `until_force` of `MoveTo`: must be a force in (0, 220] N, got -1",
             ),
         ] {
             let text = move_to(ports);
@@ -587,9 +587,12 @@ mod tests {
             f.reason
         );
         assert!(fake.last_command().is_none());
-        let text = r#"TreeFile(main: "m", trees: { "m": Tree(
-            blackboard: { "arm": "elbow" },
-            root: Action("MoveTo", { "position": [0.5, 0.1, 0.3], "arm": "{arm}" })) })"#;
+        // Written while the tree runs: an initial value of the file would be refused when
+        // the tree is loaded.
+        let text = r#"TreeFile(main: "m", trees: { "m": Tree(root: Sequence([
+            Action("SetBlackboard", { "key": "{arm}", "value": "elbow" }),
+            Action("MoveTo", { "position": [0.5, 0.1, 0.3], "arm": "{arm}" }),
+        ])) })"#;
         let mut t = tree(text);
         assert_eq!(t.tick(&mut *robot), Status::Failure);
         let f = t.failure().unwrap();

@@ -136,6 +136,6 @@ mod tests {
             Ok(_) => panic!("loaded"),
             Err(e) => e.report.render(),
         };
-        assert!(err.contains("port 'limit'"), "{err}");
+        assert!(err.contains("port `limit` of `ForceBelow`"), "{err}");
     }
 }
