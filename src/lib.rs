@@ -4,7 +4,8 @@
 //! generic engine `bt_core`; this crate decides which leaves exist ([`registry`]: the
 //! built-ins and the [`skills`]), what they act on and how a run goes ([`run`]: the robot
 //! behind the safety envelope, the tick loop, steps, the report), what a clinician
-//! chooses from ([`catalog`]), how runs are kept ([`record`]), how batches of simulated
+//! chooses from ([`catalog`]), how runs are kept ([`record`]), what a tree must do and whether it does
+//! ([`treetest`]), how batches of simulated
 //! trials become the paper's tables ([`eval`]) and demonstrations ([`demos`]); [`cli`]
 //! parses arguments and prints.
 
@@ -17,6 +18,7 @@ pub mod output_file;
 pub mod record;
 pub mod registry;
 pub mod run;
+pub mod treetest;
 
 pub use error::Error;
 pub use registry::registry;

@@ -13,6 +13,7 @@ mod plan;
 mod procedures;
 mod run;
 mod site_arg;
+mod test;
 mod train;
 mod tree_load;
 mod validate;
@@ -58,6 +59,8 @@ enum Command {
     Train(train::Args),
     /// Print a run's timeline and summary from its recording.
     Inspect(inspect::Args),
+    /// Run the tree tests (`*.test.ron`) and report which expectations held.
+    Test(test::Args),
 }
 
 /// Run the command line of this process.
@@ -122,5 +125,6 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Demos(a) => demos::run(&a, io),
         Command::Train(a) => train::run(&a, io),
         Command::Inspect(a) => inspect::run(&a, io),
+        Command::Test(a) => test::run(&a, io),
     }
 }

@@ -1,142 +1,83 @@
-//! End to end: every procedure of the catalog, in its simulated world, as `redress run
-//! <id>` runs it; the catalog and `redress procedures`; a seeded procedure's recording.
+//! End to end: every procedure of the catalog, in its simulated world and with every fault
+//! case, through the shipped tree tests (`trees/procedures/*.test.ron`, the harness of
+//! `redress test`); the catalog and `redress procedures`; a seeded procedure's recording;
+//! a safe abort; Ctrl-C.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::common::{all, code, redress, stdout};
 use bt_core::Status;
 use bt_core::syntax::FsProvider;
-use redress::catalog::Catalog;
+use redress::catalog::{Catalog, DEFAULT_PATH, Procedure};
+use redress::eval::common::junit::write_junit;
+use redress::output_file::write_file;
 use redress::record::read::read;
 use redress::registry;
-use redress::run::run_procedure;
 use redress::run::{Finish, Run, Settings, World};
+use redress::treetest::junit::{DOCUMENT, tests_junit};
+use redress::treetest::spec::{Target, TreeTest};
+use redress::treetest::{Options, Totals, run_plan, write_summary};
 
 fn catalog() -> Catalog {
-    Catalog::load(Path::new("trees/procedures.ron")).expect("the shipped catalog loads")
+    Catalog::load(Path::new(DEFAULT_PATH)).expect("the shipped catalog loads")
 }
 
-/// Run procedure `id` with `seed` and check what a clinician would check afterwards.
-fn procedure_succeeds(id: &str, seed: u64) {
-    let world = catalog()
-        .find(id)
-        .expect("in the catalog")
-        .world(Some(seed))
-        .expect("its world loads");
-    succeeds_in(id, world, &format!("seed {seed}"));
-}
-
-/// Run procedure `id` in `world` (`seed` names it in messages) and check what a clinician
-/// would check afterwards.
-fn succeeds_in(id: &str, world: sim_hal::Scenario, seed: &str) {
+/// Every tree test shipped next to the trees (`trees/**/*.test.ron`): each catalog
+/// procedure for five seeds and with its dispenser moved, checked as a clinician would
+/// check it afterwards, and every fault case of `redress eval faults` in each procedure.
+/// The harness is the one `redress test` runs, so CI runs them once: with
+/// `REDRESS_TEST_JUNIT=FILE` this run writes its JUnit there (`.ci/run` validates it).
+#[test]
+fn every_shipped_tree_test_passes() {
+    let plan = redress::treetest::load(&[PathBuf::from("trees")], Path::new(DEFAULT_PATH))
+        .unwrap_or_else(|e| panic!("the shipped tests load:\n{}", e.report.render()));
+    // The files hold what they are meant to: five seeds of every procedure, and every
+    // fault case in every procedure.
     let c = catalog();
-    let p = c.find(id).expect("in the catalog");
-    let settings = Settings {
-        max_time: std::time::Duration::from_secs(900),
-        ..Settings::default()
+    let tests: Vec<&TreeTest> = plan.files.iter().flat_map(|f| &f.tests).collect();
+    let of =
+        |p: &Procedure, t: &TreeTest| matches!(&t.target, Target::Procedure(q) if q.id == p.id);
+    for p in &c.procedures {
+        assert!(
+            tests
+                .iter()
+                .any(|t| of(p, t) && t.faults.is_empty() && t.case_seeds() == [0, 1, 2, 3, 4]),
+            "no test of {} for seeds 0–4",
+            p.id
+        );
+        for case in redress::eval::faults::cases() {
+            assert!(
+                tests.iter().any(|t| of(p, t) && t.faults == [case.fault]),
+                "no test of {} with the fault case {}",
+                p.id,
+                case.id
+            );
+        }
+    }
+    let d = tempfile::tempdir().unwrap();
+    let options = Options {
+        recordings: d.path().to_path_buf(),
+        jobs: std::thread::available_parallelism().map_or(2, |n| n.get()),
+        command: "cargo test every_shipped_tree_test_passes".into(),
     };
-    let (ran, truth) = run_procedure(p, world, None, settings).expect("runs");
-    let why = ran
-        .report
-        .failure
-        .as_ref()
-        .map(|f| format!("{}: [{}] {}", f.path, f.code, f.message))
-        .unwrap_or_default();
-    assert_eq!(
-        ran.outcome.finish,
-        Finish::Done(Status::Success),
-        "{id} {seed}: {why}"
-    );
-    let t = &ran.telemetry;
-    assert!(
-        t.safety_fault.is_none(),
-        "{id} {seed}: {:?}",
-        t.safety_fault
-    );
-    assert!(
-        t.peak_skin_force < truth.region_limit,
-        "{id} {seed}: {:.2} N on the skin",
-        t.peak_skin_force
-    );
-    // Every step ran and succeeded, the skin felt each one (or not at all: the discard).
-    for s in ran.report.steps.iter().filter(|s| s.name != "abort") {
-        assert_eq!(s.status, "success", "{id} {seed}: {s:?}");
-        assert!(s.peak_skin_force_n.is_some(), "{id} {seed}: {s:?}");
+    let results = run_plan(&plan, &options, || {}).expect("the workers start");
+    if let Some(file) = std::env::var_os("REDRESS_TEST_JUNIT") {
+        write_file(Path::new(&file), |w| {
+            write_junit(w, DOCUMENT, &tests_junit(&results))
+        })
+        .expect("the JUnit file is written");
     }
-    let old = truth.dressing.expect("an old dressing");
-    assert!(
-        old.detached >= old.length - 1e-3 && old.gauze_removed,
-        "{id} {seed}: the old dressing is off: {old:?}"
-    );
-    let pad = truth.gauze.expect("the new pad lies on the skin");
-    assert!(pad.offset < 0.005 && pad.flat > 0.9, "{id} {seed}: {pad:?}");
-    let strips = &truth.strips;
-    assert_eq!(strips.len(), p.parameters.strips as usize, "{id} {seed}");
-    for (i, s) in strips.iter().enumerate() {
-        assert!(!s.held, "{id} {seed}: strip {} still held", i + 1);
-        assert!(
-            s.coverage >= 0.9 && s.wrinkles == 0,
-            "{id} {seed}: strip {} lies badly: {s:?}",
-            i + 1
-        );
-        assert!(
-            (s.length * 1e3 - p.parameters.strip_length_mm).abs() < 5.0,
-            "{id} {seed}: strip {} is {:.1} mm, {} mm asked",
-            i + 1,
-            s.length * 1e3,
-            p.parameters.strip_length_mm
-        );
+    let mut summary = Vec::new();
+    write_summary(&mut summary, &results, None).unwrap();
+    let summary = String::from_utf8(summary).unwrap();
+    let totals = Totals::of(&results);
+    if !totals.all_passed() {
+        // Keep the recordings the summary names.
+        let kept = d.keep();
+        panic!("{summary}\n(recordings kept in {})", kept.display());
     }
-}
-
-fn five_seeds(id: &str) {
-    for seed in 0..5 {
-        procedure_succeeds(id, seed);
-    }
-}
-
-#[test]
-fn the_leg_procedure_succeeds_for_five_seeds() {
-    five_seeds("leg");
-}
-
-#[test]
-fn the_hip_procedure_succeeds_for_five_seeds() {
-    five_seeds("hip");
-}
-
-#[test]
-fn the_sole_procedure_succeeds_for_five_seeds() {
-    five_seeds("sole");
-}
-
-#[test]
-fn the_heel_procedure_succeeds_for_five_seeds() {
-    five_seeds("heel");
-}
-
-/// The trees know the dispenser's place only as its drawn layout (`roll_end`): each of
-/// these worlds has it a millimetre off along x and y, and each failed before the nail
-/// left the roll along its normal (it pushed into the roll up to the 10 N limit) and the
-/// tape was pulled through the blade (AimAtBlade; along the end's normal the cut missed).
-#[test]
-fn a_dispenser_a_millimetre_off_its_drawn_place_still_gives_tape() {
-    for (id, dx, dy) in [
-        ("leg", 1.0, 1.0),
-        ("leg", 1.0, -1.0),
-        ("leg", -1.0, 1.0),
-        ("heel", 1.0, 1.0),
-        ("heel", 1.0, -1.0),
-    ] {
-        let mut world = catalog()
-            .find(id)
-            .expect("in the catalog")
-            .world(Some(0))
-            .expect("its world loads");
-        let d = world.dispenser.as_mut().expect("a dispenser");
-        d.at_mm = (d.at_mm.0 + dx, d.at_mm.1 + dy);
-        succeeds_in(id, world, &format!("dispenser moved ({dx}, {dy}) mm"));
-    }
+    assert_eq!(totals.cases, plan.cases().len(), "{summary}");
+    println!("{summary}");
 }
 
 #[test]
@@ -313,29 +254,6 @@ fn a_safe_abort_backs_both_arms_off_and_reports_what_made_it_abort() {
         "{out}"
     );
     assert!(out.contains("2. abort            failure"), "{out}");
-}
-
-#[test]
-fn an_abort_during_the_peel_lets_go_of_the_flap_still_stuck_to_the_skin() {
-    let c = catalog();
-    let p = c.find("leg").expect("in the catalog");
-    let mut world = p.world(Some(0)).expect("its world loads");
-    // The F/T's zero drifts from 30 s: the envelope stops the arms mid-peel with the flap
-    // in the pinch, and stays stopped (the F/T reads a force the arm does not feel).
-    world.faults = vec![sim_hal::Fault::FtBiasDrift {
-        from_s: 30.0,
-        rate_n_per_s: 0.5,
-    }];
-    let (ran, _) = run_procedure(p, world, None, Settings::default()).expect("runs");
-    assert_eq!(ran.outcome.finish, Finish::Done(Status::Failure));
-    let failure = ran.report.failure.as_ref().expect("a failure");
-    assert_eq!(failure.code, "aborted");
-    let why = &failure.message;
-    assert!(
-        why.contains("the hand let go of the tape it pinched at ("),
-        "the report says what was left where: {why}"
-    );
-    assert!(why.contains("the gripper keeps what it holds"), "{why}");
 }
 
 #[test]
