@@ -116,7 +116,7 @@ fn judge(c: &Check, m: &Measured, not_run: &[&str]) -> Option<String> {
             ),
         ),
         Check::ArmsStill(want) => fail(
-            !t.moving == *want,
+            t.moving != *want,
             if t.moving {
                 "an arm was still moving at the end".into()
             } else {

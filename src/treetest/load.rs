@@ -174,13 +174,10 @@ impl Loader {
     /// finding, and the test is left out.
     fn resolve(&mut self, id: FileId, path: &Path, raw: RawFile) -> TestFile {
         let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
-        let catalog = match &raw.catalog {
-            Some(c) => Some(Spanned {
-                value: dir.join(&c.value),
-                span: c.span.clone(),
-            }),
-            None => None,
-        };
+        let catalog = raw.catalog.as_ref().map(|c| Spanned {
+            value: dir.join(&c.value),
+            span: c.span.clone(),
+        });
         let tests = raw
             .tests
             .into_iter()

@@ -341,7 +341,10 @@ fn tree_files() -> Vec<(String, Vec<u8>)> {
     for dir in ["trees", "trees/procedures", "trees/examples"] {
         for e in std::fs::read_dir(dir).expect("trees") {
             let p = e.expect("entry").path();
-            if p.extension().is_some_and(|x| x == "ron") && !p.ends_with("procedures.ron") {
+            // The catalog and the tree tests (`*.test.ron`) beside the trees are no trees.
+            let test = p.to_str().is_some_and(|n| n.ends_with(".test.ron"));
+            if p.extension().is_some_and(|x| x == "ron") && !p.ends_with("procedures.ron") && !test
+            {
                 out.push((p.display().to_string(), std::fs::read(&p).expect("reads")));
             }
         }

@@ -12,3 +12,4 @@ mod commands;
 mod eval_args;
 mod fuzz_inputs;
 mod real_hal;
+mod tree_tests;

@@ -114,9 +114,9 @@ pub(crate) fn read_test_file(r: &mut Reader<'_>, v: &Ast) -> RawFile {
         r.error("test-value", &key.span, "the file lists no tests".into());
     }
     for item in items {
-        let before = r.findings.len();
-        let test = read_test(r, item, shared.as_deref());
-        if let Some(t) = test.filter(|_| r.findings.len() == before) {
+        // A test with a mistake is kept (the file is refused anyway), so that what can
+        // only be checked against its files is checked too.
+        if let Some(t) = read_test(r, item, shared.as_deref()) {
             if let Some(twin) = file.tests.iter().find(|u| u.name == t.name) {
                 let msg = format!(
                     "a test named `{}` is already written at {}",
@@ -247,6 +247,7 @@ fn read_test(r: &mut Reader<'_>, v: &Ast, shared: Option<&[Expectation]>) -> Opt
         Some((_, v)) => r.number_in(v, "time_limit_s", 0.01, 86_400.0),
         None => Some(DEFAULT_TIME_LIMIT_S),
     };
+    let before = r.findings.len();
     let expect = match (fields.get("expect"), shared) {
         (Some((_, v)), shared) => {
             let own = read_expect(r, v);
@@ -269,6 +270,13 @@ fn read_test(r: &mut Reader<'_>, v: &Ast, shared: Option<&[Expectation]>) -> Opt
             Vec::new()
         }
     };
+    if expect.is_empty() && r.findings.len() == before {
+        r.error(
+            "test-missing",
+            &v.span,
+            "the test expects nothing, so it could not fail: say what must hold, e.g. `expect: (outcome: Success)`".into(),
+        );
+    }
     Some(RawTest {
         name: name?,
         at,
@@ -281,4 +289,90 @@ fn read_test(r: &mut Reader<'_>, v: &Ast, shared: Option<&[Expectation]>) -> Opt
         time_limit: Duration::from_secs_f64(limit?),
         expect,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use bt_core::syntax::Sources;
+
+    use super::*;
+    use crate::treetest::spec::Check;
+
+    fn read_text(text: &str) -> (RawFile, Vec<String>) {
+        let mut sources = Sources::default();
+        let id = sources.add("t.test.ron".into(), text.into());
+        let mut r = Reader {
+            file: id,
+            source: sources.get(id),
+            findings: Vec::new(),
+        };
+        let file = super::super::read(&mut r);
+        let found = r.findings.iter().map(|d| d.render(&sources)).collect();
+        (file, found)
+    }
+
+    #[test]
+    fn a_tests_own_field_replaces_the_files_and_the_rest_is_kept() {
+        let (file, found) = read_text(
+            r#"TreeTests(
+    expect: (outcome: Success, breaches_max: 0),
+    tests: [
+        Test(name: "a", procedure: "leg", seeds: [1, 2]),
+        Test(name: "b", procedure: "leg", expect: (outcome: Failure, time_max_s: 5)),
+    ],
+)"#,
+        );
+        assert!(found.is_empty(), "{found:?}");
+        let [a, b] = &file.tests[..] else {
+            panic!("two tests")
+        };
+        assert_eq!(a.seeds, [1, 2]);
+        let checks = |t: &RawTest| t.expect.iter().map(|e| e.check.clone()).collect::<Vec<_>>();
+        use crate::treetest::spec::Outcome;
+        assert_eq!(
+            checks(a),
+            [Check::Outcome(Outcome::Success), Check::BreachesMax(0)]
+        );
+        assert_eq!(
+            checks(b),
+            [
+                Check::BreachesMax(0),
+                Check::Outcome(Outcome::Failure),
+                Check::TimeMaxS(5.0)
+            ]
+        );
+        // Each expectation is placed where it is written.
+        assert_eq!((b.expect[1].at.line, b.expect[1].at.column), (5, 52));
+        assert_eq!(b.time_limit, Duration::from_secs(900));
+    }
+
+    #[test]
+    fn what_a_test_lacks_or_repeats_is_located() {
+        let (_, found) = read_text(
+            r#"TreeTests(tests: [
+    Test(name: "a", expect: (outcome: Success)),
+    Test(name: "b", procedure: "leg", tree: "x.ron", expect: (outcome: Success)),
+    Test(name: "c", procedure: "leg", seeds: [1, 1], expect: (outcome: Success)),
+    Test(name: "c", procedure: "leg", expect: (outcome: Success)),
+    Test(name: "d", procedure: "leg"),
+])"#,
+        );
+        let all = found.join("\n");
+        for (at, says) in [
+            ("t.test.ron:2:5", "a test names what it runs"),
+            ("t.test.ron:3:39", "a `procedure` or a `tree`, not both"),
+            ("t.test.ron:4:50", "seed 1 is listed twice"),
+            (
+                "t.test.ron:5:5",
+                "a test named `c` is already written at t.test.ron:4:5",
+            ),
+            ("t.test.ron:6:5", "a test says what it expects"),
+        ] {
+            assert!(
+                found.iter().any(|f| f.starts_with(at) && f.contains(says)),
+                "{at}: {says} in\n{all}"
+            );
+        }
+        assert_eq!(found.len(), 5, "{all}");
+    }
 }
