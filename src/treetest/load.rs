@@ -139,6 +139,9 @@ pub fn load(paths: &[PathBuf], catalog: &Path) -> Result<Plan, TestsError> {
         Ok(Plan { files })
     } else {
         l.findings.sort_by_key(|d| (d.file, d.span.start));
+        // Tests sharing a broken catalog say so once.
+        l.findings
+            .dedup_by(|a, b| a.file == b.file && a.span == b.span && a.message == b.message);
         Err(TestsError {
             report: Report {
                 sources: l.sources,

@@ -245,3 +245,20 @@ fn a_malformed_test_file_exits_2_with_every_mistake_located() {
         all(&o)
     );
 }
+
+#[test]
+fn the_readmes_example_test_file_loads() {
+    let readme = std::fs::read_to_string(root("README.md")).unwrap();
+    let section = &readme[readme.find("## Tree tests").expect("the section")..];
+    let start = section.find("```ron\n").expect("an example") + "```ron\n".len();
+    let text = &section[start..start + section[start..].find("```").unwrap()];
+    // As if beside the catalog's trees, where the example is meant to be.
+    let text = text.replace(
+        "catalog: \"../procedures.ron\"",
+        &format!("catalog: {:?}", root("trees/procedures.ron")),
+    );
+    let (_d, file) = test_file(&text);
+    let plan = redress::treetest::load(&[file], Path::new("trees/procedures.ron"))
+        .unwrap_or_else(|e| panic!("{}", e.report.render()));
+    assert_eq!(plan.cases().len(), 6);
+}
