@@ -14,6 +14,7 @@ mod plan;
 mod procedures;
 mod run;
 mod site_arg;
+mod test;
 mod train;
 mod tree_load;
 mod validate;
@@ -61,6 +62,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Report which nodes, branches, recoveries and failure codes recorded runs exercised.
     Coverage(coverage::Args),
+    /// Run the tree tests (`*.test.ron`) and report which expectations held.
+    Test(test::Args),
 }
 
 /// Run the command line of this process.
@@ -126,5 +129,6 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Train(a) => train::run(&a, io),
         Command::Inspect(a) => inspect::run(&a, io),
         Command::Coverage(a) => coverage::run(&a, io),
+        Command::Test(a) => test::run(&a, io),
     }
 }

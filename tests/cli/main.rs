@@ -14,3 +14,4 @@ mod eval_args;
 mod fuzz_inputs;
 mod real_hal;
 mod tree_format;
+mod tree_tests;
