@@ -636,7 +636,9 @@ fn many_keys_ports_fields_cases_and_misspelt_names_stay_fast() {
     for (name, text, says) in cases {
         let f = temp(d.path(), name, &text);
         let r = refused(&validate(&f), says, Some(&format!("{f}:1:")));
-        assert!(r.took < Duration::from_secs(10), "{name}: {:?}", r.took);
+        // A guard against the minutes-long shapes above, not a speed figure (those are
+        // criterion benchmarks): the same deadline as every other bad input.
+        assert!(r.took < DEADLINE, "{name}: {:?}", r.took);
     }
 }
 
