@@ -160,6 +160,42 @@ fn every_shipped_ron_file_validates_with_warnings_denied() {
         out.contains("ok: trees/scenarios/procedures/hip.ron (scenario: Hip, seed 0)"),
         "{out}"
     );
+    assert!(
+        out.contains("ok: trees/procedures/leg.test.ron (tree tests: "),
+        "{out}"
+    );
+}
+
+#[test]
+fn validate_checks_a_tree_test_file_as_redress_test_reads_it() {
+    let text = std::fs::read_to_string("trees/procedures/leg.test.ron").expect("shipped");
+    let catalog = std::fs::canonicalize("trees/procedures.ron").expect("the catalog");
+    let bad = text
+        .replacen(
+            "seeds: [0, 1, 2, 3, 4]",
+            "seeds: [0, 1, 2, 3, 4], expct: ()",
+            1,
+        )
+        .replacen(
+            "catalog: \"../procedures.ron\"",
+            &format!("catalog: {:?}", catalog.display().to_string()),
+            1,
+        );
+    assert!(
+        bad.contains("expct") && !bad.contains("../procedures.ron"),
+        "{bad}"
+    );
+    let d = files(&[("broken.test.ron", &bad)]);
+    let path = d.path().join("broken.test.ron");
+    let o = redress(&["validate", s(&path)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    let line = bad.lines().position(|l| l.contains("expct")).unwrap() + 1;
+    assert!(
+        all(&o).contains(&format!("broken.test.ron:{line}:"))
+            && all(&o).contains("did you mean `expect`?"),
+        "{}",
+        all(&o)
+    );
 }
 
 #[test]

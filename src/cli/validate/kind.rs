@@ -19,6 +19,7 @@ const KINDS: &[(&str, Check)] = &[
     ("TreeFile", super::tree::check),
     ("Scenario", super::scenario::check),
     ("Catalog", super::catalog::check),
+    ("TreeTests", super::tree_tests::check),
 ];
 
 /// Bytes read to find a file's kind: comments before the top-level value are short.

@@ -10,6 +10,7 @@ mod kind;
 mod located;
 mod scenario;
 mod tree;
+mod tree_tests;
 
 use std::path::{Path, PathBuf};
 
