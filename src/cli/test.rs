@@ -57,6 +57,15 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
             return Ok(Exit::Invalid);
         }
     };
+    // Before the cases: a folder that cannot be made should not cost a whole run.
+    if let Err(e) = std::fs::create_dir_all(&args.recordings) {
+        writeln!(
+            io.err,
+            "error: cannot create {}: {e}",
+            args.recordings.display()
+        )?;
+        return Ok(Exit::Invalid);
+    }
     let jobs = jobs(args.jobs);
     let options = Options {
         recordings: args.recordings.clone(),

@@ -1,14 +1,12 @@
 //! Judging a case: each expectation of its test against what the run measured; what did
 //! not hold is a [`Miss`] naming the expectation as written, where, and what was measured.
 
-use serde::Serialize;
-
 use super::case::Measured;
 use super::spec::{At, Check, Expectation, FailureMatch, ForceBound, Steps};
 use crate::run::report::FailureRow;
 
 /// An expectation that did not hold.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Miss {
     /// The expectation as written (`coverage_min: 0.9`).
     pub expectation: String,

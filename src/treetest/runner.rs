@@ -5,8 +5,6 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
-
 use super::case::run_case;
 use super::check::{Miss, check};
 use super::load::{CaseSpec, Plan};
@@ -26,7 +24,7 @@ pub struct Options {
 }
 
 /// How a case went.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct CaseResult {
     /// The test file.
     pub file: PathBuf,
@@ -53,7 +51,7 @@ impl CaseResult {
 }
 
 /// A case that ran, judged.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
 pub struct Judged {
     /// The expectations that did not hold.
     pub misses: Vec<Miss>,

@@ -6,13 +6,12 @@ use std::ops::Range;
 use std::path::PathBuf;
 use std::time::Duration;
 
-use serde::Serialize;
 use sim_hal::Scenario;
 
 use crate::catalog::Procedure;
 
 /// Where something is written: `file:line:column` (1-based; columns in characters).
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct At {
     /// The file, as found.
     pub file: String,
@@ -98,7 +97,7 @@ pub struct Expectation {
 }
 
 /// How a run ended, as a test expects it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Outcome {
     /// The tree succeeded.
     Success,
