@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-use super::DEFAULT_PATH;
+/// Where the catalog is below a folder that holds `trees/` (the repository's root, or
+/// an installed share folder): see [`find`].
+pub const DEFAULT_PATH: &str = "trees/procedures.ron";
 
 /// The environment variable that names the catalog file to use.
 pub const CATALOG_VAR: &str = "REDRESS_CATALOG";
@@ -14,8 +16,8 @@ pub const CATALOG_VAR: &str = "REDRESS_CATALOG";
 /// No catalog file was found.
 #[derive(Debug, Error)]
 pub enum CatalogNotFound {
-    /// The file named by `--catalog` or the variable is not a file.
-    #[error("{} names the procedure catalog {}, which is not a file", from, path.display())]
+    /// The file named by `--catalog` or the variable does not exist.
+    #[error("{} names the procedure catalog {}, which does not exist", from, path.display())]
     Missing {
         /// The file named.
         path: PathBuf,
@@ -38,9 +40,10 @@ pub enum CatalogNotFound {
 /// `../share/redress/` from the binary (an installed layout) and in the source tree the
 /// binary was built from (`cargo install --path .`).
 pub fn find(explicit: Option<&Path>) -> Result<PathBuf, CatalogNotFound> {
-    // A named file that is missing is a mistake to report, not to look past.
+    // A named file that is missing is a mistake to report, not to look past; one that is
+    // there but is no regular file (a folder, a device) is the loader's to describe.
     let named = |path: PathBuf, from| {
-        if path.is_file() {
+        if std::fs::symlink_metadata(&path).is_ok() {
             Ok(path)
         } else {
             Err(CatalogNotFound::Missing { path, from })
@@ -81,7 +84,7 @@ mod tests {
         let e = find(Some(Path::new("x/cat.ron"))).unwrap_err().to_string();
         assert_eq!(
             e,
-            "--catalog names the procedure catalog x/cat.ron, which is not a file"
+            "--catalog names the procedure catalog x/cat.ron, which does not exist"
         );
         let c = candidates(Some(Path::new("/opt/redress/bin/redress")));
         assert_eq!(c[0], PathBuf::from("trees/procedures.ron"));

@@ -31,7 +31,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use error::CatalogError;
-pub use find::{CATALOG_VAR, CatalogNotFound, find};
+pub use find::{CATALOG_VAR, CatalogNotFound, DEFAULT_PATH, find};
 use locate::locate;
 pub use parameters::{Parameters, Pattern};
 pub use procedure::{ApplyError, Procedure};
@@ -39,9 +39,6 @@ pub use procedure::{ApplyError, Procedure};
 /// Largest catalog file read, bytes: a catalog is a page of text.
 pub const MAX_CATALOG_BYTES: u64 = 4 << 20;
 
-/// Where the catalog is below a folder that holds `trees/` (the repository's root, or
-/// an installed share folder): see [`find`].
-pub const DEFAULT_PATH: &str = "trees/procedures.ron";
 
 /// The catalog file, as written (`Catalog(procedures: [..])`).
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -22,9 +22,10 @@ pub struct Args {
     /// Test files, or folders searched recursively for `*.test.ron` [default: trees].
     #[arg(value_name = "PATHS")]
     paths: Vec<PathBuf>,
-    /// The catalog `procedure:` ids are looked up in, for a test file that names none.
-    #[arg(long, value_name = "FILE", default_value = catalog::DEFAULT_PATH)]
-    catalog: PathBuf,
+    /// The catalog `procedure:` ids are looked up in, for a test file that names none
+    /// [default: as `redress run` finds it].
+    #[arg(long, value_name = "FILE")]
+    catalog: Option<PathBuf>,
     /// Where each case's recording is written (`DIR/<file>/<test>-seed<N>.mcap`; a file
     /// there already is kept, and the new one numbered).
     #[arg(long, value_name = "DIR", default_value = "runs/tests")]
@@ -49,7 +50,8 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     } else {
         args.paths.clone()
     };
-    let plan = match load(&paths, &args.catalog) {
+    let catalog = catalog::find(args.catalog.as_deref()).map_err(crate::Error::from)?;
+    let plan = match load(&paths, &catalog) {
         Ok(p) => p,
         Err(e) => {
             write!(io.err, "{}", io.renderer.render_report(&e.report))?;

@@ -647,7 +647,7 @@ fn the_catalog_is_found_from_any_working_directory_and_a_named_missing_one_is_re
     assert_eq!(code(&o), 2, "{}", all(&o));
     assert!(
         all(&o).contains(&format!(
-            "REDRESS_CATALOG names the procedure catalog {}, which is not a file",
+            "REDRESS_CATALOG names the procedure catalog {}, which does not exist",
             missing.display()
         )),
         "{}",

@@ -10,13 +10,22 @@ use redress::eval::faults::{Verdict, cases, run_case};
 use redress::record::End;
 use redress::record::read::read;
 
+/// The evaluation's own verdicts, breach counts and recording checks, on the leg's twelve
+/// cells. Every cell's outcome in every procedure is a tree test
+/// (`trees/procedures/*.faults.test.ron`, run by `tests/trees`): running all 48 here too
+/// would run each twice; `.ci/nightly` runs the whole table.
 #[test]
-fn every_fault_in_every_procedure_recovers_or_aborts_safely_and_loses_nothing() {
+fn every_fault_in_the_leg_procedure_recovers_or_aborts_safely_and_loses_nothing() {
     let c = Catalog::load(Path::new("trees/procedures.ron")).unwrap();
     let d = tempfile::tempdir().unwrap();
     let work: Vec<_> = cases()
         .into_iter()
-        .flat_map(|case| c.procedures.iter().map(move |p| (case, p)))
+        .flat_map(|case| {
+            c.procedures
+                .iter()
+                .filter(|p| p.id == "leg")
+                .map(move |p| (case, p))
+        })
         .collect();
     // Two at a time: the CI machine's two cores.
     let (a, b) = work.split_at(work.len() / 2);
@@ -37,7 +46,7 @@ fn every_fault_in_every_procedure_recovers_or_aborts_safely_and_loses_nothing() 
         cells.extend(h.join().unwrap());
         cells
     });
-    assert_eq!(cells.len(), 48);
+    assert_eq!(cells.len(), 12);
     for cell in &cells {
         assert!(
             cell.verdict.passes(),
