@@ -1,7 +1,8 @@
 //! `hal`: what skills may know about the robot.
 //!
 //! Shared types (poses, wrenches, joint states, trajectories, skin meshes, camera images),
-//! one trait per device (arm, hand, force/torque sensor, camera, surface scanner, clock),
+//! one trait per device (arm, hand, force/torque sensor, camera, surface scanner, clock) and
+//! their names ([`DeviceKind`]),
 //! the [`Hal`] bundle that a backend implements (the simulator in `sim_hal`, the real
 //! robot's drivers in `hal_drivers`, a crate of its own so that nothing here compiles
 //! serial, UDP or libfranka code), the Panda's [`kinematics`] (URDF chain, FK, Jacobian,
@@ -17,6 +18,7 @@
 
 pub mod bundle;
 pub mod device;
+pub mod device_kind;
 pub mod error;
 pub mod input_file;
 pub mod kinematics;
@@ -29,6 +31,7 @@ pub use device::{
     ForceTorque, GauzeReport, Gripper, Hand, Health, Motion, StopReason, StripReport,
     SurfaceScanner, TapeInspector, panda_limits,
 };
+pub use device_kind::DeviceKind;
 pub use error::HalError;
 pub use kinematics::{
     Chain, ChainError, IkConfig, IkError, IkSolution, IkSolver, Jacobian, Unreachable,

@@ -56,7 +56,7 @@
 //! Rotations are quaternions (x, y, z, w) or matrices by rows; [`calibration`] says how
 //! they are checked. A value that parses but cannot work is refused with the file, line
 //! and column of the field that holds it; so is a device a procedure needs and the file
-//! leaves out ([`HalConfig::require`]).
+//! leaves out ([`HalConfig::require`], with the devices as [`hal::DeviceKind`] names them).
 
 pub mod calibration;
 mod devices;
@@ -69,7 +69,6 @@ mod ros2;
 pub use devices::{ArmDriver, Backend, Bad, ForceTorqueDriver, GripperDriver, HandDriver, socket};
 pub use error::ConfigError;
 pub use hal_config::{FixturesConfig, HalConfig, Source};
-pub use required::Device;
 pub use ros2::{
     CameraTopics, Cameras, CloudTopic, Qos, ScannerConfig, ZenohConfig, ZenohMode, topic_name,
 };
