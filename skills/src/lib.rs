@@ -11,6 +11,7 @@
 //! `safety` (the safety envelope stopped or refuses motion). Each node documents its own.
 
 pub mod detach;
+pub mod devices;
 pub mod dressing;
 pub mod motion;
 pub mod perception;
