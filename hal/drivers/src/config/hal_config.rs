@@ -165,6 +165,18 @@ impl HalConfig {
         }
     }
 
+    /// F/T data older than this stops every arm: `force_deadline_ms`, else the safety
+    /// envelope's own default.
+    pub fn force_deadline(&self) -> std::time::Duration {
+        match self.force_deadline_ms {
+            Some(ms) => std::time::Duration::from_secs_f64(ms * 1e-3),
+            // The default does not depend on the body region.
+            None => {
+                hal::safety::SafetyConfig::for_region(hal::safety::BodyRegion::LowerLeg).staleness
+            }
+        }
+    }
+
     /// The calibrated fixtures (checked when the configuration was read).
     pub fn fixtures(&self) -> Fixtures {
         Fixtures {

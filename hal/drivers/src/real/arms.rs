@@ -27,7 +27,6 @@ pub fn base(id: ArmId, configured: Option<[f64; 6]>) -> Pose {
 }
 
 /// The gripper driver's settings from its configuration (unset values: the defaults).
-#[cfg_attr(not(feature = "franka"), allow(dead_code))]
 pub fn gripper_settings(driver: &GripperDriver) -> GripperSettings {
     let GripperDriver::FrankaHand {
         speed,

@@ -48,7 +48,7 @@ impl RealHal {
             return Err(DriverError::NotReal);
         }
         let clock = Arc::new(MonotonicClock::new());
-        let ft = open_ft(config, &clock)?;
+        let ft = open_ft(config, &clock, None)?;
         let hand = open_hand(config, &clock)?;
         let hand_arm = open_arm(
             config.hand_arm.as_ref(),
@@ -134,7 +134,13 @@ impl RealHal {
     }
 }
 
-fn open_ft(config: &HalConfig, clock: &Arc<MonotonicClock>) -> Result<Option<NetFt>, DriverError> {
+/// Open the F/T sensor `config` has, if any; its readings are stale after `stale_after`
+/// (unset: the driver's default).
+pub(super) fn open_ft(
+    config: &HalConfig,
+    clock: &Arc<MonotonicClock>,
+    stale_after: Option<Duration>,
+) -> Result<Option<NetFt>, DriverError> {
     let Some(ForceTorqueDriver::NetFt {
         address,
         counts_per_force,
@@ -148,12 +154,20 @@ fn open_ft(config: &HalConfig, clock: &Arc<MonotonicClock>) -> Result<Option<Net
         counts_per_force: *counts_per_force,
         counts_per_torque: *counts_per_torque,
     };
-    NetFt::connect(NetFtConfig::new(addr, cal), clock.clone())
+    let mut ft_config = NetFtConfig::new(addr, cal);
+    if let Some(d) = stale_after {
+        ft_config.stale_after = d;
+    }
+    NetFt::connect(ft_config, clock.clone())
         .map(Some)
         .map_err(|e| device("force_torque", address, e))
 }
 
-fn open_hand(config: &HalConfig, clock: &Arc<MonotonicClock>) -> Result<Option<Rh56>, DriverError> {
+/// Open the hand `config` has, if any.
+pub(super) fn open_hand(
+    config: &HalConfig,
+    clock: &Arc<MonotonicClock>,
+) -> Result<Option<Rh56>, DriverError> {
     let hand_config = |id| Rh56Config {
         id,
         ..Rh56Config::default()

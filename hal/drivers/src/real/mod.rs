@@ -7,15 +7,18 @@
 //! missing; skills that need it fail with the HAL's `no … in this HAL`. A device that
 //! does not answer, or has not delivered data 2 s after opening, stops the opening with
 //! an error naming it and its address (or topics). `Hal::fixtures` gives the calibrated
-//! fixtures of the configuration.
+//! fixtures of the configuration. [`probe`] opens each device on its own, for a
+//! preflight that lists every device that fails.
 
 mod arms;
 mod bundle;
 mod error;
+pub mod probe;
 #[cfg(feature = "ros2")]
 mod sensing;
 #[cfg(not(feature = "ros2"))]
 mod sensing_off;
 
+pub use arms::base as arm_base;
 pub use bundle::{PERIOD, RealHal};
 pub use error::DriverError;
