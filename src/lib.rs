@@ -5,7 +5,8 @@
 //! built-ins and the [`skills`]), what they act on and how a run goes ([`run`]: the robot
 //! behind the safety envelope, the tick loop, steps, the report), what a clinician
 //! chooses from ([`catalog`]), how runs are kept ([`record`]), how batches of simulated
-//! trials become the paper's tables ([`eval`]) and demonstrations ([`demos`]); [`cli`]
+//! trials become the paper's tables ([`eval`]) and demonstrations ([`demos`]), whether a
+//! real robot can run a tree before it moves ([`preflight`]); [`cli`]
 //! parses arguments and prints.
 
 pub mod catalog;
@@ -14,6 +15,7 @@ pub mod demos;
 pub mod error;
 pub mod eval;
 pub mod output_file;
+pub mod preflight;
 pub mod record;
 pub mod registry;
 pub mod run;
