@@ -1,6 +1,7 @@
 //! The `redress` command line: argument definitions and dispatch, one module per subcommand.
 
 mod batch;
+mod check;
 mod demos;
 pub mod diagnostics;
 mod error;
@@ -10,6 +11,7 @@ mod inspect;
 mod io;
 mod nodes;
 mod plan;
+mod procedure_arg;
 mod procedures;
 mod run;
 mod site_arg;
@@ -46,6 +48,9 @@ enum Command {
     /// Run a procedure (by catalog id) or a tree file in the simulator, or on a real
     /// robot with `--hal`.
     Run(run::Args),
+    /// Check a real robot before it runs: devices configured, healthy, streaming at
+    /// their rate and calibrated, force limits set; exits 0 when all pass, 2 otherwise.
+    Check(check::Args),
     /// List the procedures a clinician can choose from, by wound site.
     Procedures(procedures::Args),
     /// Preview one strip of tape: the placement plan, its residuals and reachability.
@@ -116,6 +121,7 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Nodes(a) => nodes::run(&a, io),
         Command::Graph(a) => graph::run(&a, io),
         Command::Run(a) => run::run(&a, io),
+        Command::Check(a) => check::run(&a, io),
         Command::Procedures(a) => procedures::run(&a, io),
         Command::Plan(a) => plan::run(&a, io),
         Command::Eval(a) => eval::run(&a, io),

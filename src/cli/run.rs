@@ -1,5 +1,6 @@
 //! `redress run`: run a procedure of the catalog, or any tree file, in the simulator or on
-//! a real robot (`--hal`), with live progress, a final report and a recording.
+//! a real robot (`--hal`, after the preflight of `redress check` has passed), with live
+//! progress, a final report and a recording.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -7,11 +8,13 @@ use std::time::Duration;
 use bt_core::Status;
 use bt_core::duration::parse_duration;
 use hal_drivers::config::{Backend, HalConfig};
-use sim_hal::{Scenario, Site};
+use sim_hal::Scenario;
 
 use crate::catalog::{Catalog, Procedure};
+use crate::cli::check;
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Io};
+use crate::cli::procedure_arg::{find_procedure, site};
 use crate::cli::site_arg::SiteArg;
 use crate::cli::tree_load::load_tree_printing_warnings;
 use crate::record::default_path;
@@ -94,30 +97,14 @@ impl Args {
             return Ok(Target::File(path.to_path_buf()));
         }
         let catalog = Catalog::open(self.catalog.as_deref())?;
-        match catalog.find(&self.target) {
-            Some(p) => {
-                if self.site.is_some() {
-                    return Err(CliError::Usage(format!(
-                        "--site is for tree files: procedure `{}` is for the {:?}",
-                        p.id, p.site
-                    )));
-                }
-                Ok(Target::Procedure(Box::new(p.clone())))
-            }
-            None => {
-                let ids = catalog.ids();
-                let near =
-                    bt_core::syntax::suggest::did_you_mean(&self.target, ids.iter().copied())
-                        .map(|help| format!(" ({help})"))
-                        .unwrap_or_default();
-                Err(CliError::Usage(format!(
-                    "`{}` is neither a tree file nor a procedure of {}{near}; its procedures: {}",
-                    self.target,
-                    catalog.path.display(),
-                    ids.join(", ")
-                )))
-            }
+        let p = find_procedure(&catalog, &self.target)?;
+        if self.site.is_some() {
+            return Err(CliError::Usage(format!(
+                "--site is for tree files: procedure `{}` is for the {:?}",
+                p.id, p.site
+            )));
         }
+        Ok(Target::Procedure(Box::new(p)))
     }
 
     /// The scenario to simulate: `--scenario`, the procedure's, or the site's default;
@@ -146,21 +133,32 @@ impl Args {
     }
 }
 
-/// The robot a run acts on: the drivers of a real HAL configuration, else the simulator.
-fn world(args: &Args, procedure: Option<&Procedure>) -> Result<World, CliError> {
-    let config = match &args.hal {
-        Some(path) => Some((HalConfig::load(path)?, path)),
-        None => None,
+/// The HAL configuration of `--hal`, when it is a real robot's (a `backend: Sim` one
+/// runs the simulator as without it); refused with the simulator's options.
+fn real_config(args: &Args, procedure: Option<&Procedure>) -> Result<Option<HalConfig>, CliError> {
+    let Some(path) = &args.hal else {
+        return Ok(None);
     };
-    if let Some((c, path)) = config.filter(|(c, _)| c.backend == Backend::Real) {
-        if args.scenario.is_some() || args.realtime || procedure.is_some() && args.seed.is_some() {
-            return Err(CliError::Usage(
-                "--scenario, --seed and --realtime are for the simulator; this HAL configuration is a real robot".into(),
-            ));
-        }
-        let site =
-            procedure.map_or_else(|| Site::from(args.site.unwrap_or(SiteArg::Leg)), |p| p.site);
-        return Ok(World::real(&c, path, site.region())?);
+    let c = HalConfig::load(path)?;
+    if c.backend != Backend::Real {
+        return Ok(None);
+    }
+    if args.scenario.is_some() || args.realtime || procedure.is_some() && args.seed.is_some() {
+        return Err(CliError::Usage(
+            "--scenario, --seed and --realtime are for the simulator; this HAL configuration is a real robot".into(),
+        ));
+    }
+    Ok(Some(c))
+}
+
+/// The robot a run acts on: the drivers of a real HAL configuration, else the simulator.
+fn world(
+    args: &Args,
+    procedure: Option<&Procedure>,
+    real: Option<&HalConfig>,
+) -> Result<World, CliError> {
+    if let (Some(c), Some(path)) = (real, &args.hal) {
+        return Ok(World::real(c, path, site(procedure, args.site).region())?);
     }
     let (scenario, file) = args.scenario(procedure)?;
     Ok(World::simulated(scenario, file.as_deref())?)
@@ -187,7 +185,28 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     if let Some(p) = procedure {
         p.apply_to_tree(&mut tree)?;
     }
-    let mut world = world(args, procedure)?;
+    let real = real_config(args, procedure)?;
+    if let Some(c) = &real {
+        // Nothing moves before every device the tree uses is there, healthy and
+        // streaming: the robot is opened only once the preflight has passed.
+        let target = check::target(
+            tree.nodes(),
+            procedure,
+            tree.name(),
+            Some(&file),
+            args.site,
+            args.fragile_skin,
+        );
+        // On stderr with the run's progress: stdout is the run's report.
+        if !check::gate(c, &target, io.err)?.passed {
+            writeln!(
+                io.err,
+                "error: the preflight failed: the robot was not started"
+            )?;
+            return Ok(Exit::Invalid);
+        }
+    }
+    let mut world = world(args, procedure, real.as_ref())?;
     if let Some(c) = procedure.and_then(|p| p.parameters.force_ceiling_n) {
         world.set_ceiling(c)?;
     }

@@ -1,6 +1,6 @@
 //! The `redress` command line end to end: what each command prints and its exit code,
 //! every kind of bad input refused with its place, the readers fuzzed, and the real-robot
-//! drivers behind `--hal` talking to fake devices.
+//! drivers behind `--hal` talking to fake devices, and their preflight (`redress check`).
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -8,6 +8,7 @@ mod common;
 mod fuzz_harness;
 
 mod bad_input;
+mod check;
 mod commands;
 mod eval_args;
 mod fuzz_inputs;
