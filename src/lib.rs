@@ -6,7 +6,8 @@
 //! behind the safety envelope, the tick loop, steps, the report), what a clinician
 //! chooses from ([`catalog`]), how runs are kept ([`record`]), which branches they exercised
 //! ([`coverage`]), what a tree must do and whether it does ([`treetest`]), how batches of simulated
-//! trials become the paper's tables ([`eval`]) and demonstrations ([`demos`]); [`cli`]
+//! trials become the paper's tables ([`eval`]) and demonstrations ([`demos`]), whether a
+//! real robot can run a tree before it moves ([`preflight`]); [`cli`]
 //! parses arguments and prints.
 
 pub mod catalog;
@@ -16,6 +17,7 @@ pub mod demos;
 pub mod error;
 pub mod eval;
 pub mod output_file;
+pub mod preflight;
 pub mod record;
 pub mod registry;
 pub mod run;

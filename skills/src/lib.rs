@@ -13,6 +13,7 @@
 //! test reads the sources and checks that a skill declares exactly the codes it returns.
 
 pub mod detach;
+pub mod devices;
 pub mod dressing;
 pub mod motion;
 pub mod perception;

@@ -39,7 +39,6 @@ pub use procedure::{ApplyError, Procedure};
 /// Largest catalog file read, bytes: a catalog is a page of text.
 pub const MAX_CATALOG_BYTES: u64 = 4 << 20;
 
-
 /// The catalog file, as written (`Catalog(procedures: [..])`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Catalog")]
