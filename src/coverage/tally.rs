@@ -43,11 +43,6 @@ impl Counts {
         self.ticked > 0
     }
 
-    /// Whether it ever returned (Success or Failure).
-    pub fn completed(&self) -> bool {
-        self.succeeded + self.failed > 0
-    }
-
     fn add(&mut self, o: &Counts) {
         self.ticked += o.ticked;
         self.succeeded += o.succeeded;

@@ -59,7 +59,7 @@ fn tree<'a>(cov: &'a Value, name: &str) -> &'a Value {
         .unwrap_or_else(|| panic!("no tree {name} in {cov}"))
 }
 
-fn node<'a>(tree: &'a Value, f: impl Fn(&Value) -> bool) -> &'a Value {
+fn node(tree: &Value, f: impl Fn(&Value) -> bool) -> &Value {
     tree["nodes"]
         .as_array()
         .and_then(|n| n.iter().find(|n| f(n)))
