@@ -207,10 +207,21 @@ impl Loader {
         t: RawTest,
     ) -> Option<TreeTest> {
         let before = self.findings.len();
-        let scenario_file = t.scenario.as_ref().map(|s| Spanned {
+        let mut scenario_file = t.scenario.as_ref().map(|s| Spanned {
             value: dir.join(&s.value),
             span: s.span.clone(),
         });
+        // A tree test without `scenario:` runs in the world its tree file names, if any
+        // (a tree that does not load is reported below, with its steps).
+        if let (None, RawTarget::Tree(file, main)) = (&scenario_file, &t.target) {
+            scenario_file = load_tree(&dir.join(&file.value), main.as_deref())
+                .ok()
+                .and_then(|l| l.world().map(Path::to_path_buf))
+                .map(|value| Spanned {
+                    value,
+                    span: file.span.clone(),
+                });
+        }
         let (target, world) = match &t.target {
             RawTarget::Procedure(p) => {
                 let file = catalog.map_or(self.default_catalog.clone(), |c| c.value.clone());
@@ -275,7 +286,7 @@ impl Loader {
                         self.error(
                             id,
                             &t.span,
-                            "a tree test names its world: `scenario: \"..\"` (relative to the test file)".into(),
+                            "a tree test names its world: `scenario: \"..\"` (relative to the test file), unless its tree file names one (`TreeFile(world: \"..\", ..)`)".into(),
                             None,
                         );
                         None

@@ -262,3 +262,30 @@ fn the_readmes_example_test_file_loads() {
         .unwrap_or_else(|e| panic!("{}", e.report.render()));
     assert_eq!(plan.cases().len(), 6);
 }
+
+/// A tree test that gives no `scenario:` runs in the world its tree file names
+/// (`trees/lift_tape_end.ron` names the leg with its tape); with neither, it is refused.
+#[test]
+fn a_tree_test_without_a_scenario_runs_in_the_world_its_tree_names() {
+    let text = format!(
+        "TreeTests(tests: [\n    Test(\n        name: \"its own world\",\n        tree: {:?},\n        expect: (outcome: Success),\n    ),\n])\n",
+        root("trees/lift_tape_end.ron"),
+    );
+    let (d, file) = test_file(&text);
+    let runs = d.path().join("runs");
+    let o = redress(&["test", s(&file), "--recordings", s(&runs), "-q"]);
+    assert_eq!(code(&o), 0, "{}", all(&o));
+
+    let worldless = text.replace(
+        &root("trees/lift_tape_end.ron"),
+        &root("trees/apply_strip.ron"),
+    );
+    std::fs::write(&file, &worldless).unwrap();
+    let o = redress(&["test", s(&file), "--recordings", s(&runs), "-q"]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(
+        all(&o).contains("unless its tree file names one"),
+        "{}",
+        all(&o)
+    );
+}
