@@ -185,7 +185,7 @@ fn help_shows_the_defaults() {
     for s in [
         "[default: 1000]",
         "[default: runs/eval-stress]",
-        "[default: trees/procedures.ron]",
+        "else trees/procedures.ron here",
         "--record-failures",
         "--procedures",
         "--jobs",
