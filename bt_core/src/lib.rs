@@ -29,7 +29,7 @@ pub use manifest::{
     PortDirection, PortSpec,
 };
 pub use observer::{ConsoleObserver, Observer, OwnedTransition, Transition, TransitionLog};
-pub use ports::{BuildError, InOut, Input, Output, PortBindings, Range};
+pub use ports::{BuildError, InOut, Input, Output, PortBindings, Range, Renamed, unit_name};
 pub use registry::{Registry, RegistryError};
 pub use status::{Failure, NodeResult, NodeStatus, Status};
 pub use syntax::{

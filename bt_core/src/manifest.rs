@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::ports::{Range, either};
+use crate::ports::{Range, Renamed, either};
 use crate::value::{PortType, Value};
 
 /// Direction of data through a port.
@@ -49,6 +49,10 @@ pub struct PortSpec {
     pub range: Option<Range>,
     /// The strings a string port accepts; empty when any string will do.
     pub choices: &'static [&'static str],
+    /// Its former name and unit, if it was renamed: a tree using that name is told how
+    /// to convert.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub renamed: Option<Renamed>,
 }
 
 impl PortSpec {
@@ -69,6 +73,7 @@ impl PortSpec {
             unit: None,
             range: None,
             choices: &[],
+            renamed: None,
         }
     }
     /// An optional input port.
@@ -107,6 +112,13 @@ impl PortSpec {
     /// Accept only these strings.
     pub fn choices(mut self, choices: &'static [&'static str]) -> Self {
         self.choices = choices;
+        self
+    }
+    /// Record that the port was called `name`, its numbers in `unit`, which times `factor`
+    /// are in the port's unit now: a tree that still uses `name` fails to load with the
+    /// new name and the conversion.
+    pub fn renamed_from(mut self, name: &'static str, unit: &'static str, factor: f64) -> Self {
+        self.renamed = Some(Renamed { name, unit, factor });
         self
     }
     /// What the port accepts beyond its type, in words: its range in its unit
@@ -281,6 +293,12 @@ impl NodeManifest {
     /// Look up a port by name.
     pub fn find_port(&self, name: &str) -> Option<&PortSpec> {
         self.ports.iter().find(|p| p.name == name)
+    }
+    /// The port that used to be called `name`, if one was renamed from it.
+    pub fn renamed_port(&self, name: &str) -> Option<&PortSpec> {
+        self.ports
+            .iter()
+            .find(|p| p.renamed.is_some_and(|r| r.name == name))
     }
 }
 

@@ -37,7 +37,10 @@ pub fn default_value<T: PortValue, D: Into<T>>(d: D) -> Value {
 /// - `range(..)`: the numbers it accepts, a [`Range`] or `lo..=hi` / `lo..`;
 /// - `choices(NAMES)`: the strings it accepts, an array;
 /// - `check(f -> U)`: `f: fn(&Type) -> Result<U, String>` turns a value into a `U` or
-///   says why not (vectors, unit vectors); the accessor returns the `U`.
+///   says why not (vectors, unit vectors); the accessor returns the `U`;
+/// - `renamed_from("length", "m", 1000.0)`: the port's former name, its former unit and
+///   what a number in it is multiplied by to be in the port's unit: a tree that still
+///   uses the old name fails to load, told the new name and the conversion.
 ///
 /// The port's type in the manifest is `Type`'s [`PortValue::TYPE`] and its doc is the
 /// doc comment. The struct gets `specs()` (the manifest's ports, in order), `bind(p)` (the
@@ -80,7 +83,7 @@ macro_rules! leaf_ports {
                             <$ty as $crate::PortValue>::TYPE,
                             concat!($($doc),+).trim(),
                         ) $(.default($crate::ports::default_value::<$ty, _>($default)))?
-                    ) [] [] [] [] [] []; $($opt $(($($arg)*))?)*)
+                    ) [] [] [] [] [] [] []; $($opt $(($($arg)*))?)*)
                 ),*]
             }
 
@@ -92,14 +95,14 @@ macro_rules! leaf_ports {
                 ::core::result::Result::Ok(Self {
                     $(
                         $port: $crate::leaf_ports!(@canon bind (p $dir $port $ty)
-                            [] [] [] [] [] []; $($opt $(($($arg)*))?)*),
+                            [] [] [] [] [] [] []; $($opt $(($($arg)*))?)*),
                     )*
                 })
             }
 
             $(
                 $crate::leaf_ports!(@canon read ([$vis] $dir $port $ty)
-                    [] [] [] [] [] []; $($opt $(($($arg)*))?)*);
+                    [] [] [] [] [] [] []; $($opt $(($($arg)*))?)*);
             )*
         }
     };
@@ -112,74 +115,80 @@ macro_rules! leaf_ports {
     (@direction inout) => { $crate::PortDirection::InOut };
 
     // One port's options, folded into [required] [optional | if_written] [unit] [range]
-    // [choices] [check], then handed to `@spec`, `@bind` or `@read`.
-    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt $choices:tt $check:tt; ) => {
-        $crate::leaf_ports!{@$then $ctx $req $opt $unit $range $choices $check}
+    // [choices] [check] [renamed_from], then handed to `@spec`, `@bind` or `@read`.
+    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt $choices:tt $check:tt $was:tt; ) => {
+        $crate::leaf_ports!{@$then $ctx $req $opt $unit $range $choices $check $was}
     };
-    (@canon $then:ident $ctx:tt [] $opt:tt $unit:tt $range:tt $choices:tt $check:tt;
+    (@canon $then:ident $ctx:tt [] $opt:tt $unit:tt $range:tt $choices:tt $check:tt $was:tt;
         required $($rest:tt)*) => {
-        $crate::leaf_ports!{@canon $then $ctx [required] $opt $unit $range $choices $check; $($rest)*}
+        $crate::leaf_ports!{@canon $then $ctx [required] $opt $unit $range $choices $check $was; $($rest)*}
     };
-    (@canon $then:ident $ctx:tt $req:tt [] $unit:tt $range:tt $choices:tt $check:tt;
+    (@canon $then:ident $ctx:tt $req:tt [] $unit:tt $range:tt $choices:tt $check:tt $was:tt;
         optional $($rest:tt)*) => {
-        $crate::leaf_ports!{@canon $then $ctx $req [optional] $unit $range $choices $check; $($rest)*}
+        $crate::leaf_ports!{@canon $then $ctx $req [optional] $unit $range $choices $check $was; $($rest)*}
     };
-    (@canon $then:ident $ctx:tt $req:tt [] $unit:tt $range:tt $choices:tt $check:tt;
+    (@canon $then:ident $ctx:tt $req:tt [] $unit:tt $range:tt $choices:tt $check:tt $was:tt;
         if_written $($rest:tt)*) => {
-        $crate::leaf_ports!{@canon $then $ctx $req [if_written] $unit $range $choices $check; $($rest)*}
+        $crate::leaf_ports!{@canon $then $ctx $req [if_written] $unit $range $choices $check $was; $($rest)*}
     };
-    (@canon $then:ident $ctx:tt $req:tt $opt:tt [] $range:tt $choices:tt $check:tt;
+    (@canon $then:ident $ctx:tt $req:tt $opt:tt [] $range:tt $choices:tt $check:tt $was:tt;
         unit($unit:literal) $($rest:tt)*) => {
-        $crate::leaf_ports!{@canon $then $ctx $req $opt [$unit] $range $choices $check; $($rest)*}
+        $crate::leaf_ports!{@canon $then $ctx $req $opt [$unit] $range $choices $check $was; $($rest)*}
     };
-    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt [] $choices:tt $check:tt;
+    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt [] $choices:tt $check:tt $was:tt;
         range($range:expr) $($rest:tt)*) => {
-        $crate::leaf_ports!{@canon $then $ctx $req $opt $unit [$range] $choices $check; $($rest)*}
+        $crate::leaf_ports!{@canon $then $ctx $req $opt $unit [$range] $choices $check $was; $($rest)*}
     };
-    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt [] $check:tt;
+    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt [] $check:tt $was:tt;
         choices($choices:expr) $($rest:tt)*) => {
-        $crate::leaf_ports!{@canon $then $ctx $req $opt $unit $range [$choices] $check; $($rest)*}
+        $crate::leaf_ports!{@canon $then $ctx $req $opt $unit $range [$choices] $check $was; $($rest)*}
     };
-    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt $choices:tt [];
+    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt $choices:tt [] $was:tt;
         check($($f:ident)::+ -> $out:ty) $($rest:tt)*) => {
-        $crate::leaf_ports!{@canon $then $ctx $req $opt $unit $range $choices [$($f)::+ => $out]; $($rest)*}
+        $crate::leaf_ports!{@canon $then $ctx $req $opt $unit $range $choices [$($f)::+ => $out] $was; $($rest)*}
     };
-    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt $choices:tt $check:tt;
+    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt $choices:tt $check:tt [];
+        renamed_from($name:literal, $old:literal, $factor:expr) $($rest:tt)*) => {
+        $crate::leaf_ports!{@canon $then $ctx $req $opt $unit $range $choices $check [$name, $old, $factor]; $($rest)*}
+    };
+    (@canon $then:ident $ctx:tt $req:tt $opt:tt $unit:tt $range:tt $choices:tt $check:tt $was:tt;
         $bad:ident $($rest:tt)*) => {
         ::core::compile_error!(::core::concat!(
             "port option `", ::core::stringify!($bad),
             "` is unknown, given twice, or contradicts another: use required, optional, \
-             if_written, unit(..), range(..), choices(..) or check(f -> Type)"
+             if_written, unit(..), range(..), choices(..), check(f -> Type) or \
+             renamed_from(\"old\", \"old unit\", factor)"
         ))
     };
 
     // The manifest entry.
     (@spec ($spec:expr) [$($req:ident)?] $opt:tt [$($unit:literal)?] [$($range:expr)?]
-        [$($choices:expr)?] $check:tt) => {
+        [$($choices:expr)?] $check:tt [$($name:literal, $old:literal, $factor:expr)?]) => {
         $spec $(.$req())? $(.unit($unit))? $(.range($range))? $(.choices(&$choices))?
+            $(.renamed_from($name, $old, $factor))?
     };
 
     // The handle, bound.
-    (@bind ($p:ident in $port:ident $ty:ty) $req:tt $opt:tt $unit:tt $range:tt $choices:tt []) => {
+    (@bind ($p:ident in $port:ident $ty:ty) $req:tt $opt:tt $unit:tt $range:tt $choices:tt [] $was:tt) => {
         $p.input::<$ty>(::core::stringify!($port))?
     };
     (@bind ($p:ident in $port:ident $ty:ty) $req:tt $opt:tt $unit:tt $range:tt $choices:tt
-        [$f:path => $out:ty]) => {
+        [$f:path => $out:ty] $was:tt) => {
         $p.input_checked::<$ty, $out>(::core::stringify!($port), $f)?
     };
-    (@bind ($p:ident out $port:ident $ty:ty) $req:tt [] [$($unit:tt)?] [] [] []) => {
+    (@bind ($p:ident out $port:ident $ty:ty) $req:tt [] [$($unit:tt)?] [] [] [] $was:tt) => {
         $p.output::<$ty>(::core::stringify!($port))?
     };
     (@bind ($p:ident out $port:ident $ty:ty) $($x:tt)*) => {
         ::core::compile_error!(::core::concat!(
             "output port `", ::core::stringify!($port),
-            "` takes only required and unit(..): nothing reads it"
+            "` takes only required, unit(..) and renamed_from(..): nothing reads it"
         ))
     };
     (@bind ($p:ident inout $port:ident $ty:ty) $req:tt $opt:tt $unit:tt $range:tt $choices:tt
-        $check:tt) => {
+        $check:tt $was:tt) => {
         $crate::InOut {
-            input: $crate::leaf_ports!(@bind ($p in $port $ty) $req $opt $unit $range $choices $check),
+            input: $crate::leaf_ports!(@bind ($p in $port $ty) $req $opt $unit $range $choices $check $was),
             output: $p.output::<$ty>(::core::stringify!($port))?,
         }
     };
@@ -187,7 +196,7 @@ macro_rules! leaf_ports {
     // The accessor of an input: named as the port, its type `Type`, `Option<Type>` for an
     // optional port, or the check's `U`.
     (@read ([$vis:vis] out $port:ident $ty:ty) $($x:tt)*) => {};
-    (@read ([$vis:vis] $dir:tt $port:ident $ty:ty) $req:tt [] $unit:tt $range:tt $choices:tt []) => {
+    (@read ([$vis:vis] $dir:tt $port:ident $ty:ty) $req:tt [] $unit:tt $range:tt $choices:tt [] $was:tt) => {
         #[doc = ::core::concat!("`", ::core::stringify!($port), "`, checked as declared.")]
         // A port may be read only when the node is built, or through its handle.
         #[allow(dead_code)]
@@ -199,7 +208,7 @@ macro_rules! leaf_ports {
         }
     };
     (@read ([$vis:vis] $dir:tt $port:ident $ty:ty) $req:tt [optional] $unit:tt $range:tt
-        $choices:tt []) => {
+        $choices:tt [] $was:tt) => {
         #[doc = ::core::concat!("`", ::core::stringify!($port), "`, checked as declared; `None` when unset.")]
         #[allow(dead_code)]
         $vis fn $port<W: ?Sized>(
@@ -210,7 +219,7 @@ macro_rules! leaf_ports {
         }
     };
     (@read ([$vis:vis] $dir:tt $port:ident $ty:ty) $req:tt [if_written] $unit:tt $range:tt
-        $choices:tt []) => {
+        $choices:tt [] $was:tt) => {
         #[doc = ::core::concat!("`", ::core::stringify!($port), "`, checked as declared; `None` when unset or its key is empty.")]
         #[allow(dead_code)]
         $vis fn $port<W: ?Sized>(
@@ -232,7 +241,7 @@ macro_rules! leaf_ports {
         }
     };
     (@read ([$vis:vis] $dir:tt $port:ident $ty:ty) $req:tt [optional] $unit:tt $range:tt
-        $choices:tt [$f:path => $out:ty]) => {
+        $choices:tt [$f:path => $out:ty] $was:tt) => {
         #[doc = ::core::concat!("`", ::core::stringify!($port), "`, checked as declared; `None` when unset.")]
         #[allow(dead_code)]
         $vis fn $port<W: ?Sized>(
@@ -243,7 +252,7 @@ macro_rules! leaf_ports {
         }
     };
     (@read ([$vis:vis] $dir:tt $port:ident $ty:ty) $req:tt [if_written] $unit:tt $range:tt
-        $choices:tt [$f:path => $out:ty]) => {
+        $choices:tt [$f:path => $out:ty] $was:tt) => {
         #[doc = ::core::concat!("`", ::core::stringify!($port), "`, checked as declared; `None` when unset or its key is empty.")]
         #[allow(dead_code)]
         $vis fn $port<W: ?Sized>(

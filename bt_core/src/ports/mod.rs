@@ -12,6 +12,7 @@ mod declare;
 mod declared;
 mod handle;
 mod range;
+mod renamed;
 
 pub(crate) use accepts::{Accepts, either};
 pub(crate) use bindings::Binding;
@@ -22,3 +23,4 @@ pub(crate) use declared::accepts_of;
 pub(crate) use handle::Source;
 pub use handle::{InOut, Input, Output};
 pub use range::Range;
+pub use renamed::{Renamed, unit_name};

@@ -12,5 +12,6 @@ mod loader_errors;
 mod port_checks;
 mod ports_runtime;
 mod procedure_file;
+mod renamed_ports;
 mod subtrees;
 mod tree_ports;

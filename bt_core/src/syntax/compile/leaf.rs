@@ -130,6 +130,11 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
             misspelt: Vec::new(),
         };
         for (pname, ast) in ports {
+            if let Some(now) = m.renamed_port(&pname.name) {
+                self.renamed(m, now, pname, ast, file);
+                bound.misspelt.push(now.name);
+                continue;
+            }
             let Some(ps) = m.find_port(&pname.name) else {
                 let known: Vec<&'static str> = m.ports.iter().map(|p| p.name).collect();
                 let close = closest(&pname.name, known.iter().copied());
@@ -176,6 +181,33 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
             }
         }
         bound
+    }
+
+    /// The error at a port the file names by its former name: the new name and how to
+    /// convert, on the file's own number when it gives one.
+    fn renamed(
+        &mut self,
+        m: &NodeManifest,
+        now: &PortSpec,
+        pname: &Ident,
+        ast: &Ast,
+        file: FileId,
+    ) {
+        let Some(was) = now.renamed else { return };
+        let given = match key_ref(ast) {
+            Some(_) => None,
+            None => literal(ast, now.ty).ok(),
+        };
+        self.error_help(
+            "unknown-port",
+            file,
+            pname.span.clone(),
+            format!(
+                "`{}` has no port `{}`: it was renamed `{}`",
+                m.name, pname.name, now.name
+            ),
+            Some(was.help(now.name, now.unit, given.as_ref())),
+        );
     }
 
     /// A port's literal once its declaration accepts it: in its range, one of its
