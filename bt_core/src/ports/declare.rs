@@ -230,7 +230,7 @@ macro_rules! leaf_ports {
         }
     };
     (@read ([$vis:vis] $dir:tt $port:ident $ty:ty) $req:tt [] $unit:tt $range:tt $choices:tt
-        [$f:path => $out:ty]) => {
+        [$f:path => $out:ty] $was:tt) => {
         #[doc = ::core::concat!("`", ::core::stringify!($port), "`, checked as declared.")]
         #[allow(dead_code)]
         $vis fn $port<W: ?Sized>(
