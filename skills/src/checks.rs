@@ -1,6 +1,8 @@
 //! Port checks several skills share: what a point, a direction, an arm, a force and a
 //! slow speed must be. Port declarations name them: `check(point -> Vec3)`,
-//! `range(FORCE)`, `range(FORCE_LIMIT)`, `choices(ARMS)`.
+//! `range(FORCE)`, `range(FORCE_LIMIT)`, `choices(ARMS)`. And the conversions of the
+//! ports' units (mm, mm/s, degrees) into the SI the HAL takes, done once where a port is
+//! read.
 
 use std::sync::Arc;
 
@@ -26,8 +28,23 @@ pub(crate) const FORCE_LIMIT: Range = Range::new(0.0, hal::safety::HIGHEST_REGIO
     .excluding_min()
     .named("a force limit");
 
-/// A tool speed near skin, m/s: in (0, 0.1].
-pub(crate) const SLOW_SPEED: Range = Range::new(0.0, 0.1).excluding_min().named("a speed");
+/// A tool speed near skin, mm/s: in (0, 100].
+pub(crate) const SLOW_SPEED: Range = Range::new(0.0, 100.0).excluding_min().named("a speed");
+
+/// Millimetres (or mm/s) as the metres (m/s) the HAL takes. It divides: a round number of
+/// millimetres is then exactly the metres a tree wrote before ports were in mm (120 mm is
+/// the double nearest 0.12, as the literal `0.12` was).
+pub(crate) fn metres(mm: f64) -> f64 {
+    mm / 1e3
+}
+
+/// Metres (or m/s) as the millimetres (mm/s) a port carries.
+pub(crate) fn millimetres(m: f64) -> f64 {
+    m * 1e3
+}
+
+/// How a port once in metres becomes one in millimetres (its `renamed_from` factor).
+pub(crate) const MM_PER_M: f64 = 1e3;
 
 /// The arms a tree names, as [`arm_id`] reads them.
 pub(crate) const ARMS: [&str; 2] = ["hand", "gripper"];
@@ -99,9 +116,12 @@ mod tests {
             "in (0, 220] N"
         );
         assert_eq!(
-            SLOW_SPEED.describe(bt_core::PortType::Float, Some("m/s")),
-            "in (0, 0.1] m/s"
+            SLOW_SPEED.describe(bt_core::PortType::Float, Some("mm/s")),
+            "in (0, 100] mm/s"
         );
+        assert_eq!(metres(120.0), 0.12, "exactly the old literal");
+        assert_eq!(metres(20.0), 0.02);
+        assert_eq!(millimetres(0.6), 600.0);
         for name in ARMS {
             assert_eq!(arm_name(arm_id(&Arc::from(name)).unwrap()), name);
         }

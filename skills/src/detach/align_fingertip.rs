@@ -2,7 +2,7 @@
 //! step the paper did by hand ("the tip of the finger was moved to be roughly aligned with
 //! the tape").
 //!
-//! 1. The hand moves its fingertip `height` above `near` (a rough guess of where the end
+//! 1. The hand moves its fingertip `height_mm` above `near` (a rough guess of where the end
 //!    is, e.g. from the wound and the dressing layout), pointing down.
 //! 2. In the wrist camera's tape mask, the end line nearest `near`'s pixel is found
 //!    ([`crate::perception::end_line`]: it works for a long strip and for a tape roll's near-square top
@@ -25,7 +25,7 @@ use hal::{ArmCommand, ArmId, CameraId, Motion, Pose, Vec3};
 use nalgebra::{Rotation3, UnitQuaternion};
 
 use crate::Robot;
-use crate::checks::{FORCE, point};
+use crate::checks::{FORCE, MM_PER_M, metres, point};
 use crate::fail;
 use crate::motion::straight::{hold_on_halt, progress, straight, transit};
 use crate::perception::backproject::depth_at;
@@ -69,7 +69,8 @@ bt_core::leaf_ports! {
         /// Rough position of the tape's free end [x, y, z].
         near: in Arc<[f64]>, required, unit("m"), check(point -> Vec3);
         /// Fingertip height above `near` to look from.
-        height: in f64 = 0.06, unit("m"), range(0.03..=0.3);
+        height_mm: in f64 = 60.0, unit("mm"), range(30.0..=300.0),
+            renamed_from("height", "m", MM_PER_M);
         /// Landing distance beyond the end.
         standoff_mm: in f64 = 3.0, unit("mm"), range(0.0..=20.0);
         /// Force that ends the approach.
@@ -292,7 +293,7 @@ impl Leaf<Robot> for AlignFingertip {
     fn on_start(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
         self.phase = None;
         let near = self.ports.near(cx)?;
-        let h = self.ports.height(cx)?;
+        let h = metres(self.ports.height_mm(cx)?);
         if let Some(why) = cx.world.safety_fault() {
             return Err(Failure::new("safety", format!("motion refused: {why}")));
         }
@@ -333,7 +334,7 @@ impl Leaf<Robot> for AlignFingertip {
 pub fn manifest() -> NodeManifest {
     NodeManifest::action(
         NAME,
-        "Puts the hand's nail at a tape's free end: looks down from `height` above `near` \
+        "Puts the hand's nail at a tape's free end: looks down from `height_mm` above `near` \
          with the wrist camera, finds the end nearest `near` on the tape mask's centre line \
          (back-projected with depth) and the skin normal there, moves over a landing point \
          `standoff_mm` beyond the end, oriented along the tape, and comes down until it \

@@ -14,18 +14,18 @@ use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, Sto
 use nalgebra::{Translation3, UnitQuaternion};
 
 use crate::Robot;
-use crate::checks::{ARMS, FORCE, FORCE_LIMIT, arm_id, arm_name, point};
+use crate::checks::{ARMS, FORCE, FORCE_LIMIT, MM_PER_M, arm_id, arm_name, metres, point};
 use crate::fail;
 use crate::motion::reach::fit;
 
 /// Node type name in tree files.
 pub const NAME: &str = "MoveTo";
 
-/// Default tool speed along the line, m/s: slow enough to be harmless near a patient.
-pub const DEFAULT_SPEED: f64 = 0.05;
-/// Fastest speed a tree may ask for, m/s (Franka allows 1.7 m/s; nothing near skin needs
+/// Default tool speed along the line, mm/s: slow enough to be harmless near a patient.
+pub const DEFAULT_SPEED_MM_S: f64 = 50.0;
+/// Fastest speed a tree may ask for, mm/s (Franka allows 1.7 m/s; nothing near skin needs
 /// more than this).
-pub const MAX_SPEED: f64 = 0.5;
+pub const MAX_SPEED_MM_S: f64 = 500.0;
 /// Orientation changes are paced at this angular speed, rad/s, so that a move that
 /// mostly turns the tool does not become a 0.1 s spin.
 pub const ANGULAR_SPEED: f64 = 0.5;
@@ -73,8 +73,10 @@ fn mode(s: &Arc<str>) -> Result<Mode, String> {
     }
 }
 
-/// The tool speeds a tree may ask for, m/s: in (0, [`MAX_SPEED`]].
-const SPEED: Range = Range::new(0.0, MAX_SPEED).excluding_min().named("a speed");
+/// The tool speeds a tree may ask for, mm/s: in (0, [`MAX_SPEED_MM_S`]].
+const SPEED: Range = Range::new(0.0, MAX_SPEED_MM_S)
+    .excluding_min()
+    .named("a speed");
 
 bt_core::leaf_ports! {
     /// MoveTo's ports.
@@ -84,9 +86,11 @@ bt_core::leaf_ports! {
         /// Target tool position [x, y, z], world frame.
         position: in Arc<[f64]>, required, unit("m"), check(point -> Vec3);
         /// Target orientation [roll, pitch, yaw]; the default points the tool down.
-        rpy: in Arc<[f64]> = [PI, 0.0, 0.0], unit("rad"), check(point -> Vec3);
+        rpy_deg: in Arc<[f64]> = [180.0, 0.0, 0.0], unit("°"), check(point -> Vec3),
+            renamed_from("rpy", "rad", 180.0 / PI);
         /// Tool speed.
-        speed: in f64 = DEFAULT_SPEED, unit("m/s"), range(SPEED);
+        speed_mm_s: in f64 = DEFAULT_SPEED_MM_S, unit("mm/s"), range(SPEED),
+            renamed_from("speed", "m/s", MM_PER_M);
         /// How the arm tracks the line: position is stiff, impedance compliant.
         mode: in Arc<str> = "position", choices(MODES), check(mode -> Mode);
         /// Contact force that ends a guarded move (unset: a plain move).
@@ -119,12 +123,12 @@ impl MoveTo {
     fn goal(&self, cx: &Ctx<'_, Robot>) -> Result<Goal, Failure> {
         let p = &self.ports;
         let position = p.position(cx)?;
-        let rpy = p.rpy(cx)?;
+        let rpy = p.rpy_deg(cx)?.map(f64::to_radians);
         let rotation = UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z);
         Ok(Goal {
             arm: p.arm(cx)?,
             target: Pose::from_parts(Translation3::from(position), rotation),
-            speed: p.speed(cx)?,
+            speed: metres(p.speed_mm_s(cx)?),
             mode: p.mode(cx)?,
             until_force: p.until_force(cx)?,
             force_limit: p.force_limit(cx)?,
@@ -269,7 +273,7 @@ pub fn manifest() -> NodeManifest {
     NodeManifest::action(
         NAME,
         "Moves an arm's tool in a straight line to `position` (world frame, m) with \
-         orientation `rpy`, taking distance / speed (at least 0.1 s, and at least 2 s per \
+         orientation `rpy_deg`, taking distance / speed (at least 0.1 s, and at least 2 s per \
          rad of turn). With `until_force` it is a guarded move along the same line that \
          keeps the tool's orientation and succeeds on contact. Position mode tracks \
          stiffly; impedance mode uses K = 500 N/m and 50 N·m/rad, critically damped for a \
@@ -333,7 +337,7 @@ mod tests {
         );
         assert!((w[0].pose.translation.vector - start.translation.vector).norm() < 1e-12);
         let distance = (Vec3::new(0.5, 0.1, 0.3) - start.translation.vector).norm();
-        let expected = (distance / DEFAULT_SPEED).max(MIN_DURATION.as_secs_f64());
+        let expected = (distance / metres(DEFAULT_SPEED_MM_S)).max(MIN_DURATION.as_secs_f64());
         let duration = trajectory.duration().as_secs_f64();
         assert!(
             duration >= expected && duration < expected + 0.01,
@@ -355,7 +359,7 @@ mod tests {
     fn impedance_mode_uses_the_documented_gains_and_speed_sets_the_duration() {
         let (fake, mut robot) = Fake::robot();
         let text = move_to(
-            r#""position": [0.2, 0.0, 0.5], "mode": "impedance", "speed": 0.1, "arm": "gripper""#,
+            r#""position": [0.2, 0.0, 0.5], "mode": "impedance", "speed_mm_s": 100, "arm": "gripper""#,
         );
         let mut t = tree(&text);
         assert_eq!(t.tick(&mut *robot), Status::Running);
@@ -384,7 +388,7 @@ mod tests {
         let start = fake.tool().translation.vector;
         let target = start - Vec3::new(0.0, 0.0, 0.1);
         let text = move_to(&format!(
-            r#""position": [{}, {}, {}], "until_force": 2.0, "speed": 0.02"#,
+            r#""position": [{}, {}, {}], "until_force": 2.0, "speed_mm_s": 20.0"#,
             target.x, target.y, target.z
         ));
         let mut t = tree(&text);
@@ -541,12 +545,26 @@ mod tests {
                 r#""position": [0.5, 0.1]"#,
                 "port 'position': needs exactly 3 numbers, got 2",
             ),
-            (r#""position": [0.5, 0.1, 0.3], "rpy": [0.0]"#, "port 'rpy'"),
             (
-                r#""position": [0.5, 0.1, 0.3], "speed": 0.9"#,
-                "port `speed` of `MoveTo`: must be a speed in (0, 0.5] m/s, got 0.9",
+                r#""position": [0.5, 0.1, 0.3], "rpy_deg": [0.0]"#,
+                "port 'rpy_deg'",
             ),
-            (r#""position": [0.5, 0.1, 0.3], "speed": 0"#, "port `speed`"),
+            (
+                r#""position": [0.5, 0.1, 0.3], "speed_mm_s": 900"#,
+                "port `speed_mm_s` of `MoveTo`: must be a speed in (0, 500] mm/s, got 900",
+            ),
+            (
+                r#""position": [0.5, 0.1, 0.3], "speed_mm_s": 0"#,
+                "port `speed_mm_s`",
+            ),
+            (
+                r#""position": [0.5, 0.1, 0.3], "rpy": [3.14159, 0.0, 0.0]"#,
+                "`rpy` is now `rpy_deg` (degrees: [3.14159, 0, 0] rad is [179.999848, 0, 0] °)",
+            ),
+            (
+                r#""position": [0.5, 0.1, 0.3], "speed": 0.02"#,
+                "`speed` is now `speed_mm_s` (millimetres per second: 0.02 m/s is 20 mm/s)",
+            ),
             (
                 r#""position": [0.5, 0.1, 0.3], "mode": "stiff""#,
                 r#"port `mode` of `MoveTo`: unknown mode "stiff": use "position" or "impedance""#,

@@ -13,20 +13,22 @@ use bt_core::{
 use hal::{CameraId, SurfaceMesh, Vec3};
 
 use crate::Robot;
+use crate::checks::{MM_PER_M, metres};
 use crate::fail;
 
 /// Node type name in tree files.
 pub const NAME: &str = "ScanWound";
 
-/// Default height of the approach point above the wound, m.
-pub const DEFAULT_CLEARANCE: f64 = 0.08;
+/// Default height of the approach point above the wound, mm.
+pub const DEFAULT_CLEARANCE_MM: f64 = 80.0;
 
 bt_core::leaf_ports! {
     /// ScanWound: its ports are all it holds.
     struct ScanWound {
         /// Height of `above` over the wound.
-        clearance: in f64 = DEFAULT_CLEARANCE, unit("m"),
-            range(Range::at_least(0.0).named("a height"));
+        clearance_mm: in f64 = DEFAULT_CLEARANCE_MM, unit("mm"),
+            range(Range::at_least(0.0).named("a height")),
+            renamed_from("clearance", "m", MM_PER_M);
         /// Approach point [x, y, z] above the wound, world frame.
         above: out Arc<[f64]>, unit("m");
         /// The wound point [x, y, z] on the scanned skin, world frame.
@@ -70,7 +72,7 @@ fn list(p: &Vec3) -> Arc<[f64]> {
 
 impl Leaf<Robot> for ScanWound {
     fn on_start(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
-        let up = self.clearance(cx)?;
+        let up = metres(self.clearance_mm(cx)?);
         let camera = cx.world.camera(CameraId::Scene).map_err(fail::hal)?.pose();
         let scanner = cx.world.scanner().map_err(fail::hal)?;
         let health = scanner.health();
@@ -104,7 +106,7 @@ pub fn manifest() -> NodeManifest {
         NAME,
         "Scans the skin and finds the wound: the point where the scene camera's optical \
          axis first meets the scanned surface (the camera is set up looking at the wound). \
-         Writes that point to `at` and a point `clearance` straight above it to `above`. \
+         Writes that point to `at` and a point `clearance_mm` straight above it to `above`. \
          The point is on the scanned skin, which is off the true skin by the scanner's \
          error: end motions onto it with a guarded MoveTo.",
     )
@@ -188,7 +190,7 @@ mod tests {
         let (fake, mut robot) = Fake::robot();
         fake.set_skin(skin(0.1));
         fake.set_scene_camera(looking_down_from(1.0, 0.0, 0.9));
-        let text = one_node(r#"Action("ScanWound", { "clearance": 0.05, "at": "{at}" })"#);
+        let text = one_node(r#"Action("ScanWound", { "clearance_mm": 50.0, "at": "{at}" })"#);
         let mut t = tree(&text);
         assert_eq!(t.tick(&mut *robot), Status::Failure);
         assert_eq!(t.failure().unwrap().reason.code, "scan");

@@ -1,7 +1,7 @@
 //! BimanualPlace: put a held strip on the skin with both arms (the paper's tape placing).
 //!
 //! 1. Scan the skin and plan the strip with Algorithm 1 on the *scanned* mesh, at `at`
-//!    along `dir`, for the measured `length` (see MeasureTape).
+//!    along `dir`, for the measured `length_mm` (see MeasureTape).
 //! 2. Turn the plan into both grippers' timed paths (grip at the tape's ends), move them
 //!    by the strategy's residual along the tension direction, and into tool poses (the
 //!    pads hold the tape, `Arm::pad` in front of the tool point).
@@ -24,7 +24,7 @@ use nalgebra::Translation3;
 
 use super::strategy::{DEFAULT_BASELINE_FORCE, DEFAULT_RESIDUAL, NAMES, Strategy};
 use crate::Robot;
-use crate::checks::{FORCE, FORCE_LIMIT, arm_name, direction, point};
+use crate::checks::{FORCE, FORCE_LIMIT, MM_PER_M, arm_name, direction, metres, point};
 use crate::fail;
 use crate::motion::path::{Turn, approach_turning, retreat};
 use crate::motion::reach::fit;
@@ -64,8 +64,9 @@ bt_core::leaf_ports! {
         at: in Arc<[f64]>, required, unit("m"), check(point -> Vec3);
         /// Strip direction [dx, dy, dz]; projected onto the skin's tangent plane.
         dir: in Arc<[f64]>, required, check(direction -> Vec3);
-        /// Strip length between the grips (MeasureTape's `length`).
-        length: in f64, required, unit("m"), range(0.02..=1.0);
+        /// Strip length between the grips (MeasureTape's `length_mm`).
+        length_mm: in f64, required, unit("mm"), range(20.0..=1000.0),
+            renamed_from("length", "m", MM_PER_M);
         /// Execution strategy (the paper's Table II).
         strategy: in Arc<str> = "impedance_residual", choices(NAMES);
         /// Residual along the tension direction for impedance_residual.
@@ -75,9 +76,10 @@ bt_core::leaf_ports! {
         /// Planner element length l_e.
         element_mm: in f64 = 1.0, unit("mm"), range(0.2..=10.0);
         /// Planner angle step δθ.
-        step_deg: in f64 = 0.5, unit("deg"), range(0.05..=5.0);
+        step_deg: in f64 = 0.5, unit("°"), range(0.05..=5.0);
         /// Gripper speed limit while placing.
-        speed: in f64 = 0.02, unit("m/s"), range(0.001..=0.1);
+        speed_mm_s: in f64 = 20.0, unit("mm/s"), range(1.0..=100.0),
+            renamed_from("speed", "m/s", MM_PER_M);
         /// Envelope force limit to set first (stays set).
         force_limit: in f64, optional, unit("N"), range(FORCE_LIMIT);
         /// Coverage below this fails the node; the paper calls < 0.7 inadequate.
@@ -113,14 +115,14 @@ impl BimanualPlace {
         let p = &self.ports;
         let at = p.at(cx)?;
         let dir = p.dir(cx)?;
-        let length = p.length(cx)?;
+        let length = metres(p.length_mm(cx)?);
         let residual = p.residual_mm(cx)? * 1e-3;
         let force = p.baseline_force(cx)?;
         let strategy = Strategy::parse(&p.strategy(cx)?, residual, force)
             .map_err(|why| Failure::port("strategy", why))?;
         let element = p.element_mm(cx)? * 1e-3;
         let step = p.step_deg(cx)?.to_radians();
-        let speed = p.speed(cx)?;
+        let speed = metres(p.speed_mm_s(cx)?);
         let limit = p.force_limit(cx)?;
         let min_coverage = p.min_coverage(cx)?;
         if let Some(why) = cx.world.safety_fault() {
@@ -433,7 +435,7 @@ mod tests {
     use bt_core::Status;
     use hal::types::primitives::cylinder;
 
-    const PLACE: &str = r#"Action("BimanualPlace", { "at": [0.0, 0.0, 0.05], "dir": [0.0, 1.0, 0.0], "length": 0.1 })"#;
+    const PLACE: &str = r#"Action("BimanualPlace", { "at": [0.0, 0.0, 0.05], "dir": [0.0, 1.0, 0.0], "length_mm": 100 })"#;
 
     #[test]
     fn without_a_gripper_to_let_go_nothing_moves() {
@@ -460,7 +462,10 @@ mod tests {
 
     #[test]
     fn a_bad_literal_is_a_load_error() {
-        let bad = PLACE.replace(r#""length": 0.1"#, r#""length": 0.1, "residual_mm": -1.0"#);
+        let bad = PLACE.replace(
+            r#""length_mm": 100"#,
+            r#""length_mm": 100, "residual_mm": -1.0"#,
+        );
         let text = format!("TreeFile(main: \"t\", trees: {{ \"t\": Tree(root: {bad}) }})");
         let e = match bt_core::load_str(&crate::fake::registry(), "t.ron", &text) {
             Err(e) => e,
@@ -468,6 +473,18 @@ mod tests {
         };
         assert!(
             e.report.diagnostics[0].message.contains("residual_mm"),
+            "{:?}",
+            e.report.diagnostics
+        );
+        let old = PLACE.replace(r#""length_mm": 100"#, r#""length": 0.1"#);
+        let text = format!("TreeFile(main: \"t\", trees: {{ \"t\": Tree(root: {old}) }})");
+        let e = match bt_core::load_str(&crate::fake::registry(), "t.ron", &text) {
+            Err(e) => e,
+            Ok(_) => panic!("loads with the old name"),
+        };
+        assert_eq!(
+            e.report.diagnostics[0].help.as_deref(),
+            Some("`length` is now `length_mm` (millimetres: 0.1 m is 100 mm)"),
             "{:?}",
             e.report.diagnostics
         );

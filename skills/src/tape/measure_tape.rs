@@ -11,7 +11,7 @@ use bt_core::{
 use hal::{ArmCommand, ArmId, Motion, StopReason, Vec3};
 
 use crate::Robot;
-use crate::checks::{FORCE, SLOW_SPEED};
+use crate::checks::{FORCE, MM_PER_M, SLOW_SPEED, metres, millimetres};
 use crate::fail;
 
 /// Node type name in tree files.
@@ -30,12 +30,14 @@ bt_core::leaf_ports! {
         /// Pull that counts as taut.
         tension: in f64 = 0.5, unit("N"), range(FORCE);
         /// Gripper speed.
-        speed: in f64 = 0.01, unit("m/s"), range(SLOW_SPEED);
+        speed_mm_s: in f64 = 10.0, unit("mm/s"), range(SLOW_SPEED),
+            renamed_from("speed", "m/s", MM_PER_M);
         /// Give up when the grips are this far apart.
-        max_length: in f64 = 0.6, unit("m"),
-            range(Range::new(0.0, 1.0).excluding_min().named("a length"));
+        max_length_mm: in f64 = 600.0, unit("mm"),
+            range(Range::new(0.0, 1000.0).excluding_min().named("a length")),
+            renamed_from("max_length", "m", MM_PER_M);
         /// Distance between the grips with the tape taut.
-        length: out f64, unit("m");
+        length_mm: out f64, unit("mm"), renamed_from("length", "m", MM_PER_M);
     }
 }
 
@@ -48,8 +50,8 @@ impl Leaf<Robot> for MeasureTape {
     fn on_start(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
         self.moving = false;
         let tension = self.ports.tension(cx)?;
-        let speed = self.ports.speed(cx)?;
-        let max_length = self.ports.max_length(cx)?;
+        let speed = metres(self.ports.speed_mm_s(cx)?);
+        let max_length = metres(self.ports.max_length_mm(cx)?);
         if let Some(why) = cx.world.safety_fault() {
             return Err(Failure::new("safety", format!("motion refused: {why}")));
         }
@@ -58,7 +60,7 @@ impl Leaf<Robot> for MeasureTape {
         let apart = b - a;
         let Some(direction) = apart.try_normalize(1e-6) else {
             return Err(Failure::port(
-                "max_length",
+                "max_length_mm",
                 "the two grips are at the same point",
             ));
         };
@@ -67,7 +69,7 @@ impl Leaf<Robot> for MeasureTape {
             return Err(Failure::new(
                 "no_tension",
                 format!(
-                    "the grips are already {:.0} mm apart, beyond max_length {:.0} mm",
+                    "the grips are already {:.0} mm apart, beyond max_length_mm {:.0} mm",
                     distance * 1e3,
                     max_length * 1e3
                 ),
@@ -102,12 +104,12 @@ impl Leaf<Robot> for MeasureTape {
                 let b = grip_point(cx.world, ArmId::Gripper)?;
                 let l = (b - a).norm();
                 cx.log(&format!("tape length {:.1} mm", l * 1e3));
-                cx.set(&self.ports.length, l)?;
+                cx.set(&self.ports.length_mm, millimetres(l))?;
                 Ok(Status::Success)
             }
             Motion::NoContact => Err(Failure::new(
                 "no_tension",
-                "the grips reached max_length without the tape pulling: is a strip held?",
+                "the grips reached max_length_mm without the tape pulling: is a strip held?",
             )),
             Motion::Stopped(StopReason::Safety(why)) => Err(Failure::new("safety", why)),
             other => Err(Failure::new("stopped", format!("gripper arm: {other:?}"))),
@@ -134,12 +136,12 @@ pub fn manifest() -> NodeManifest {
         NAME,
         "Measures the strip held between the hand and the gripper: the gripper arm moves \
          away from the hand along the line between the grips until the tape pulls with \
-         `tension`, and `length` is then the distance between the grip points (the paper's \
-         method). Fails with `no_tension` when nothing pulls within `max_length`.",
+         `tension`, and `length_mm` is then the distance between the grip points (the paper's \
+         method). Fails with `no_tension` when nothing pulls within `max_length_mm`.",
     )
     .failure(
         "no_tension",
-        "the grips got `max_length` apart without feeling the tape: nothing held, or it slipped",
+        "the grips got `max_length_mm` apart without feeling the tape: nothing held, or it slipped",
     )
     .failures([fail::SAFETY, fail::STOPPED, fail::HAL])
     .asynchronous()

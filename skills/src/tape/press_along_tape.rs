@@ -19,7 +19,9 @@ use hal::{ArmCommand, ArmId, CartesianTrajectory, Motion, Pose, StopReason, Vec3
 use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 
 use crate::Robot;
-use crate::checks::{ARMS, FORCE, FORCE_LIMIT, SLOW_SPEED, arm_id, arm_name, point};
+use crate::checks::{
+    ARMS, FORCE, FORCE_LIMIT, MM_PER_M, SLOW_SPEED, arm_id, arm_name, metres, point,
+};
 use crate::fail;
 use crate::motion::move_to::{IMPEDANCE_STIFFNESS, impedance_mode};
 use crate::motion::path::approach_then;
@@ -47,12 +49,14 @@ bt_core::leaf_ports! {
         /// The strip's direction [dx, dy, dz].
         dir: in Arc<[f64]>, required, check(point -> Vec3);
         /// The strip's length.
-        length: in f64, required, unit("m"),
-            range(Range::new(0.02, 1.0).named("a length"));
+        length_mm: in f64, required, unit("mm"),
+            range(Range::new(20.0, 1000.0).named("a length")),
+            renamed_from("length", "m", MM_PER_M);
         /// Pressing force.
         force: in f64 = 2.0, unit("N"), range(FORCE);
         /// Fingertip speed along the strip.
-        speed: in f64 = 0.02, unit("m/s"), range(SLOW_SPEED);
+        speed_mm_s: in f64 = 20.0, unit("mm/s"), range(SLOW_SPEED),
+            renamed_from("speed", "m/s", MM_PER_M);
         /// Envelope force limit to set first (stays set).
         force_limit: in f64, optional, unit("N"), range(FORCE_LIMIT);
         /// Which arm presses: the hand's fingertip or the gripper's closed pads.
@@ -77,7 +81,7 @@ struct PressAlongTape {
 }
 
 /// The fingertip's pass: tool poses whose pad sits `depth` below each strip point, tool
-/// z into the skin and x along the strip, timed at `speed`.
+/// z into the skin and x along the strip, timed at `speed` (m/s).
 fn pass(points: &[Vec3], normals: &[Vec3], pad: f64, depth: f64, speed: f64) -> Vec<Waypoint> {
     if points.is_empty() {
         return Vec::new();
@@ -132,9 +136,9 @@ impl PressAlongTape {
         let p = &self.ports;
         let at = p.at(cx)?;
         let dir = p.dir(cx)?;
-        let length = p.length(cx)?;
+        let length = metres(p.length_mm(cx)?);
         let force = p.force(cx)?;
-        let speed = p.speed(cx)?;
+        let speed = metres(p.speed_mm_s(cx)?);
         let limit = p.force_limit(cx)?;
         let id = p.arm(cx)?;
         let from_f = p.from(cx)?;
@@ -284,7 +288,7 @@ pub fn manifest() -> NodeManifest {
     NodeManifest::action(
         NAME,
         "Presses a placed strip onto the skin with the hand's fingertip: plans the strip's \
-         line again on a fresh scan (same `at`, `dir`, `length` as the placement) and runs \
+         line again on a fresh scan (same `at`, `dir`, `length_mm` as the placement) and runs \
          the fingertip along it under impedance control, aiming `force`/K below the scanned \
          skin so that it presses with about `force`. Lifted or bridged tape under the \
          fingertip goes down onto the skin; adhered tape bonds more strongly; wrinkles \
