@@ -8,8 +8,18 @@ use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Format, Io};
 use crate::registry::registry;
 
+/// The unit convention every leaf's ports follow, as the text listing opens with it.
+pub const UNITS: &str = "\
+Units: lengths in millimetres (names end _mm), speeds in mm/s (_mm_s), angles in degrees
+(_deg), forces in newtons (force, force_limit, contact_force, skin_load_limit: N is the only
+force unit), durations as strings (\"2s\", \"500ms\"), positions and directions [x, y, z] in
+metres in the world frame (at, position, near, tape_end, inward), shares 0-1 (coverage);
+the hand's angles and force limits are its own 0-1000 units. A port renamed to this
+convention says its former name: a tree that still uses it is told how to convert.";
+
 /// Arguments of `redress nodes`.
 #[derive(Debug, clap::Args)]
+#[command(after_help = UNITS)]
 pub struct Args {
     /// Show only this node type (e.g. `PullTape`).
     #[arg(value_name = "NAME")]
@@ -47,7 +57,14 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
             serde_json::to_writer_pretty(&mut *io.out, &palette)?;
             writeln!(io.out)?;
         }
-        Format::Text => write_text(&palette, io.out)?,
+        Format::Text => {
+            // The whole palette opens with the convention; one node is shown alone.
+            if args.name.is_none() {
+                writeln!(io.out, "{UNITS}")?;
+                writeln!(io.out)?;
+            }
+            write_text(&palette, io.out)?
+        }
     }
     Ok(Exit::Success)
 }
@@ -96,9 +113,16 @@ fn write_ports(ports: &[PortSpec], out: &mut dyn Write) -> std::io::Result<()> {
                 direction(p.direction).into(),
                 p.ty.to_string(),
                 need,
-                match p.accepts() {
-                    Some(accepts) => format!("{} ({accepts})", p.doc),
-                    None => p.doc.to_string(),
+                match (p.accepts(), p.renamed) {
+                    (Some(accepts), Some(was)) => format!(
+                        "{} ({accepts}; formerly `{}`, {})",
+                        p.doc, was.name, was.unit
+                    ),
+                    (Some(accepts), None) => format!("{} ({accepts})", p.doc),
+                    (None, Some(was)) => {
+                        format!("{} (formerly `{}`, {})", p.doc, was.name, was.unit)
+                    }
+                    (None, None) => p.doc.to_string(),
                 },
             ]
         })

@@ -108,7 +108,7 @@ const CASES: &[Case] = &[
     // A port the skill does not have.
     case("trees/unknown_port.ron", TREE, "`Wait` has no port `duraton`", Loc::Here("4:41")),
     // A string where a float is expected.
-    case("trees/wrong_port_type_string_for_float.ron", TREE, "port `speed` of `MoveTo`: expected a float, found \"fast\"", Loc::Here("7:22")),
+    case("trees/wrong_port_type_string_for_float.ron", TREE, "port `speed_mm_s` of `MoveTo`: expected a float, found \"fast\"", Loc::Here("7:27")),
     // A number where a list of floats is expected.
     case("trees/wrong_port_type_list_for_float.ron", TREE, "expected a list of numbers", Loc::Here("4:55")),
     // A duration without a unit.

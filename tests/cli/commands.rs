@@ -169,6 +169,15 @@ fn nodes_lists_the_palette() {
         "{out}"
     );
     assert!(out.find("Controls") < out.find("Actions"), "{out}");
+    assert!(
+        out.starts_with("Units: lengths in millimetres (names end _mm), speeds in mm/s (_mm_s)"),
+        "the convention heads the listing:\n{out}"
+    );
+    let press = &out[out.find("  PressAlongTape").expect("PressAlongTape listed")..];
+    assert!(
+        press.contains("The strip's length. (in [20, 1000] mm; formerly `length`, m)"),
+        "{press}"
+    );
 }
 
 #[test]

@@ -62,7 +62,7 @@ fn shipped_ron_files() -> Vec<String> {
 #[test]
 fn every_bad_port_of_a_node_is_reported_at_its_value() {
     let tree = r#"TreeFile(main: "t", trees: { "t": Tree(root:
-    Action("PressAlongTape", { "at": [0.0,0.0,0.0], "dir": [0.0,1.0,0.0], "length": 0.1, "speed": -5.0, "arm": "foot", "form": 0.2 })
+    Action("PressAlongTape", { "at": [0.0,0.0,0.0], "dir": [0.0,1.0,0.0], "length_mm": 100.0, "speed_mm_s": -5.0, "arm": "foot", "form": 0.2 })
 ) })"#;
     let d = files(&[("press.ron", tree)]);
     let p = d.path().join("press.ron");
@@ -71,14 +71,14 @@ fn every_bad_port_of_a_node_is_reported_at_its_value() {
     let err = stderr(&o);
     for (at, says) in [
         (
-            "2:99",
-            "port `speed` of `PressAlongTape`: must be a speed in (0, 0.1] m/s, got -5",
+            "2:109",
+            "port `speed_mm_s` of `PressAlongTape`: must be a speed in (0, 100] mm/s, got -5",
         ),
         (
-            "2:112",
+            "2:122",
             "port `arm` of `PressAlongTape`: unknown arm \"foot\": use \"hand\" or \"gripper\"",
         ),
-        ("2:120", "`PressAlongTape` has no port `form`"),
+        ("2:130", "`PressAlongTape` has no port `form`"),
     ] {
         assert!(
             err.contains(&format!("{}:{at}", p.display())) && err.contains(says),
@@ -91,11 +91,49 @@ fn every_bad_port_of_a_node_is_reported_at_its_value() {
 }
 
 #[test]
+fn a_port_by_its_name_before_the_unit_convention_fails_at_it_with_the_new_name_and_conversion() {
+    let tree = r#"TreeFile(main: "t", trees: { "t": Tree(root:
+    Action("PressAlongTape", { "at": [0.0,0.0,0.0], "dir": [0.0,1.0,0.0], "length": 0.12, "speed": "{v}" })
+) })"#;
+    let d = files(&[("old.ron", tree)]);
+    let p = d.path().join("old.ron");
+    let o = redress(&["validate", s(&p)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    let err = stderr(&o);
+    for (at, says) in [
+        (
+            "2:75",
+            "`PressAlongTape` has no port `length`: it was renamed `length_mm`",
+        ),
+        (
+            "2:75",
+            "`length` is now `length_mm` (millimetres: 0.12 m is 120 mm)",
+        ),
+        (
+            "2:91",
+            "`speed` is now `speed_mm_s` (millimetres per second: 1 m/s is 1000 mm/s)",
+        ),
+    ] {
+        assert!(
+            err.contains(&format!("{}:{at}", p.display())) && err.contains(says),
+            "{at}: {says}\n{}",
+            all(&o)
+        );
+    }
+    assert!(
+        !err.contains("missing required port `length_mm`"),
+        "the renamed port is one error, not also a missing one: {}",
+        all(&o)
+    );
+    assert!(stdout(&o).contains("old.ron: 2 errors"), "{}", all(&o));
+}
+
+#[test]
 fn a_misspelt_node_is_one_error_and_the_nodes_inside_it_are_still_checked() {
     let tree = r#"TreeFile(main: "t", include: ["REPO/trees/apply_strip.ron"], trees: { "t": Tree(root: Sequnce([
     Foo([ Action("Wiat", {}) ]),
-    SubTree("apply_strip", { "slot": 1, "length": 0.1 }),
-    Action("MoveTo", { "position": [0.3, 0.0, 0.3], "speed": 1000000.0 }),
+    SubTree("apply_strip", { "slot": 1, "length_mm": 100.0 }),
+    Action("MoveTo", { "position": [0.3, 0.0, 0.3], "speed_mm_s": 1000000.0 }),
 ])) })"#
         .replace("REPO", s(&repo()));
     let d = files(&[("typo.ron", &tree)]);
@@ -107,7 +145,7 @@ fn a_misspelt_node_is_one_error_and_the_nodes_inside_it_are_still_checked() {
         "unknown node type `Sequnce`",
         "unknown node type `Foo`",
         "unknown action type `Wiat`",
-        "port `speed` of `MoveTo`: must be a speed in (0, 0.5] m/s, got 1000000",
+        "port `speed_mm_s` of `MoveTo`: must be a speed in (0, 500] mm/s, got 1000000",
     ] {
         assert!(err.contains(says), "{says}\n{}", all(&o));
     }

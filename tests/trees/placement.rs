@@ -103,7 +103,7 @@ fn a_strip_the_arms_cannot_wrap_fails_before_moving_and_says_which_arm() {
 #[test]
 fn an_unknown_strategy_in_a_tree_is_a_load_error_at_its_place() {
     let text = r#"TreeFile(main: "t", trees: { "t": Tree(root: Action("BimanualPlace", {
-        "at": [0.0, 0.0, 0.1], "dir": [0.0, 1.0, 0.0], "length": 0.1, "strategy": "gentle" })) })"#;
+        "at": [0.0, 0.0, 0.1], "dir": [0.0, 1.0, 0.0], "length_mm": 100.0, "strategy": "gentle" })) })"#;
     let registry = redress::registry();
     let e = match bt_core::load_str(&registry, "t.ron", text) {
         Err(e) => e,

@@ -35,14 +35,14 @@ fn the_prepare_tape_tree_pulls_cuts_and_measures_a_strip_for_ten_seeds() {
                         .outcome;
                     let bb = tree.blackboard();
                     let pulled: f64 = bb.get("pulled_mm").unwrap_or(0.0);
-                    let length: f64 = bb.get("length").unwrap_or(0.0);
+                    let length_mm: f64 = bb.get("length_mm").unwrap_or(0.0);
                     let strips = world.sim().expect("a simulation").truth().strip_reports();
                     let truth = strips.last().map_or(0.0, |s| s.length);
                     (
                         seed,
                         o.finish,
                         pulled,
-                        length,
+                        length_mm,
                         truth,
                         tree.failure().map(|f| f.reason.to_string()),
                     )
@@ -51,7 +51,7 @@ fn the_prepare_tape_tree_pulls_cuts_and_measures_a_strip_for_ten_seeds() {
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    for (seed, finish, pulled, length, truth, why) in outcomes {
+    for (seed, finish, pulled, length_mm, truth, why) in outcomes {
         assert_eq!(
             finish,
             Finish::Done(Status::Success),
@@ -66,8 +66,8 @@ fn the_prepare_tape_tree_pulls_cuts_and_measures_a_strip_for_ten_seeds() {
         // between them is about 150 mm.
         assert!((truth - 0.15).abs() < 0.01, "seed {seed}: strip {truth} m");
         assert!(
-            (length - truth).abs() < 0.002,
-            "seed {seed}: measured {length} m of {truth} m"
+            (length_mm / 1e3 - truth).abs() < 0.002,
+            "seed {seed}: measured {length_mm} mm of {truth} m"
         );
     }
 }

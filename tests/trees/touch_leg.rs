@@ -139,7 +139,7 @@ fn pressing_into_the_skin_under_position_control_is_stopped_by_the_envelope() {
         r#"TreeFile(main: "press", trees: {{ "press": Tree(
             doc: "Moves above the wound, then drives the fingertip 3 cm into the skin.",
             root: Sequence([
-                Named("above", Action("MoveTo", {{ "position": [{}, {}, {}], "speed": 0.1 }})),
+                Named("above", Action("MoveTo", {{ "position": [{}, {}, {}], "speed_mm_s": 100.0 }})),
                 Named("press_in", Action("MoveTo", {{
                     "position": [{}, {}, {}],
                     "mode": "position",

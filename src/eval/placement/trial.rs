@@ -166,7 +166,7 @@ pub fn run_placement(
         Finish::StillRunning => Some(format!("still running after {MAX_TIME:?}")),
         Finish::Backend(e) => Some(format!("simulator: {e}")),
     };
-    let length_mm = tree.blackboard().get::<f64>("length").ok().map(|l| l * 1e3);
+    let length_mm = tree.blackboard().get::<f64>("length_mm").ok();
     let report = end_truth(&mut world)
         .strips
         .last()
