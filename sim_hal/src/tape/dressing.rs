@@ -13,8 +13,8 @@
 //!   flap a nail has lifted stands about the nail cap's thickness proud of the skin: an
 //!   assumption). When thumb and index close, the hand holds the flap if the pinch point
 //!   (the index pad: `Hand::fingertip(Index)` moved the pad radius along its z, the point
-//!   a held strip's end is gripped at too) is within [`GRASP_REACH`] = 4 mm of the flap
-//!   and the flap is at least [`MIN_FLAP`] = 5 mm long (shorter, there is nothing to get
+//!   a held strip's end is gripped at too) is within [`GRASP_REACH`] = 4 mm of the flap (a
+//!   ribbon as wide as the tape, so anywhere across its width) and the flap is at least [`MIN_FLAP`] = 5 mm long (shorter, there is nothing to get
 //!   the pads on); otherwise the fingers close on nothing.
 //! - **Flap.** The held flap runs straight from the front point P(s_f) to the pinch point
 //!   g. Its free length is L = s_f − s_g, s_g the material point the pinch holds: the
@@ -104,12 +104,15 @@ impl Dressing {
         }
     }
 
-    /// Distance from `p` to the lifted flap of `edge` (its centre line from the end to the
-    /// front, raised [`FLAP_RAISE`] off the substrate), m.
+    /// Distance from `p` to the lifted flap of `edge` (the tape from the end to the front,
+    /// across its width, raised [`FLAP_RAISE`] off the substrate), m.
     pub fn flap_distance(edge: &TapeEdge, p: &Vec3) -> f64 {
         let g = edge.geometry();
-        let s = g.local(p).s.clamp(0.0, edge.lifted());
-        let on = g.point(s, 0.0);
+        let local = g.local(p);
+        let s = local.s.clamp(0.0, edge.lifted());
+        // The flap is a ribbon as wide as the tape: pads closing anywhere across it get it.
+        let w = edge.half_width();
+        let on = g.point(s, local.lateral.clamp(-w, w));
         (p - (on + g.local(&on).normal * FLAP_RAISE)).norm()
     }
 

@@ -5,9 +5,14 @@
 //!    flap at `depth_mm` from the tape's end, then down onto it at 5 mm/s.
 //! 2. Thumb and index close to `angle` with a force limit of `force` N.
 //! 3. No pinch force (the fingers closed on nothing): `miss`.
-//! 4. The hand pulls `pull_mm` straight up (the F/T was zeroed above the flap, in free air):
-//!    the flap must pull back
-//!    with at least `min_pull_force` N and the pinch must still feel it; otherwise `slip`.
+//! 4. The test pull: the hand pulls along `normal` at 2 mm/s, at most `pull_mm` (the F/T
+//!    was zeroed above the flap, in free air). As soon as the F/T (averaged over ≈ 20 ms,
+//!    `sensing::ft::Averaged`) feels the tape pull the hand back with `min_pull_force` N,
+//!    the arm stops and holds still for 100 ms: a held flap is stiff (E·h·b/L ≈ 10 kN/m
+//!    for 25 mm of Micropore), and pulled on for the whole `pull_mm` it would pull harder
+//!    than the pinch holds (2·μ·F, 4 N at the default 4 N pinch) and slip out of it.
+//!    Then the pinch must still feel the tape and the pull must keep at least half of
+//!    `min_pull_force`; a pull that never felt it, or lost it, is a `slip`.
 //!
 //! The flap's geometry comes from AlignFingertip (`tape_end`, `inward`, `normal`) and
 //! ScratchTapeEdge (`lifted_mm`: a flap shorter than `depth_mm` + 2 mm cannot be pinched
@@ -25,7 +30,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use bt_core::{Ctx, Failure, Leaf, NodeManifest, NodeResult, Registry, RegistryError, Status};
-use hal::{ArmId, Pose, Vec3};
+use hal::{ArmCommand, ArmId, Pose, Vec3};
 use nalgebra::UnitQuaternion;
 
 use super::pinch::{HELD, pinch_force, set_pinch};
@@ -33,7 +38,7 @@ use crate::Robot;
 use crate::checks::{FORCE, point};
 use crate::fail;
 use crate::motion::straight::{hold_on_halt, leave, progress, straight, transit};
-use crate::sensing::ft::ft_force;
+use crate::sensing::ft::{Averaged, ft_world};
 use hal::device::{NEWTONS_PER_FORCE_UNIT, PINCH_DOFS};
 
 /// Node type name in tree files.
@@ -48,14 +53,57 @@ const DESCENT: f64 = 0.005;
 const CLOSING: Duration = Duration::from_millis(1500);
 /// Open, in hand units.
 const OPEN: u16 = 1000;
+/// Speed of the test pull, m/s: against a held flap's ≈ 10 kN/m the pull rises ≈ 0.4 N in
+/// the F/T average's 20 ms before the arm is stopped, well under what the pinch holds.
+const PULL_SPEED: f64 = 0.002;
+/// How long the stopped pull is watched for a slip.
+const HOLD: Duration = Duration::from_millis(100);
 
 #[derive(Clone, Copy, Debug)]
 enum Phase {
-    Opening { since: Duration },
-    Above { grip: Vec3 },
-    Descending { grip: Vec3 },
-    Closing { grip: Vec3, since: Duration },
-    Pulling { grip: Vec3 },
+    Opening {
+        since: Duration,
+    },
+    Above {
+        grip: Vec3,
+    },
+    Descending {
+        grip: Vec3,
+    },
+    Closing {
+        grip: Vec3,
+        since: Duration,
+    },
+    Pulling {
+        grip: Vec3,
+        pull: Pull,
+    },
+    /// The pull felt the tape and stopped: the arm holds while the pull is watched.
+    Holding {
+        grip: Vec3,
+        pull: Pull,
+        since: Duration,
+    },
+}
+
+/// The test pull's reading: the force on the hand averaged (world frame), and the
+/// surface's unit normal the pull goes along.
+#[derive(Clone, Copy, Debug)]
+struct Pull {
+    normal: Vec3,
+    force: Averaged,
+}
+
+impl Pull {
+    /// Read the F/T; returns the tape's pull on the hand now, N: the force less any push
+    /// along the normal (the skin pushing the pad off as it rises is no tape). A flap that
+    /// lies along the skin pulls the hand mostly along it, towards its front; the tail of
+    /// a roll pulls it back down `normal`.
+    fn read(&mut self, cx: &mut Ctx<'_, Robot>) -> Result<f64, Failure> {
+        self.force.push(ft_world(cx)?);
+        let f = self.force.vector();
+        Ok((f - self.normal * f.dot(&self.normal).max(0.0)).norm())
+    }
 }
 
 /// Node type name of the dispenser-tail variant.
@@ -268,36 +316,63 @@ impl GraspTape {
                         "thumb and index closed on nothing: no tape between them",
                     ));
                 }
-                let normal = self.aim.normal(cx)?.normalize();
+                let along = self.aim.normal(cx)?.normalize();
                 let pull = self.ports.pull_mm(cx)? * 1e-3;
                 let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
-                let up = Pose::from_parts(
-                    (tool.translation.vector + normal * pull).into(),
+                let to = Pose::from_parts(
+                    (tool.translation.vector + along * pull).into(),
                     tool.rotation,
                 );
-                straight(cx, ArmId::Hand, up, DESCENT, "test pull")?;
-                Ok(Some(Phase::Pulling { grip }))
+                straight(cx, ArmId::Hand, to, PULL_SPEED, "test pull")?;
+                let pull = Pull {
+                    normal: along,
+                    force: Averaged::default(),
+                };
+                Ok(Some(Phase::Pulling { grip, pull }))
             }
-            Phase::Pulling { grip } => {
-                if progress(cx, ArmId::Hand)?.is_none() {
-                    return Ok(Some(phase));
-                }
+            Phase::Pulling { grip, mut pull } => {
+                let pulled = pull.read(cx)?;
                 let min = self.ports.min_pull_force(cx)?;
-                let pulled = ft_force(cx)?;
+                if pulled >= min {
+                    // Felt: stop before the flap's stiffness builds a tension the pinch
+                    // cannot hold, and watch whether it stays.
+                    cx.world
+                        .arm(ArmId::Hand)
+                        .and_then(|a| a.command(ArmCommand::Hold))
+                        .map_err(fail::hal)?;
+                    let since = cx.now();
+                    return Ok(Some(Phase::Holding { grip, pull, since }));
+                }
+                if progress(cx, ArmId::Hand)?.is_none() {
+                    return Ok(Some(Phase::Pulling { grip, pull }));
+                }
+                cx.set(&self.ports.pull_force, pulled)?;
+                Err(Failure::new(
+                    "slip",
+                    format!(
+                        "the test pull felt {pulled:.2} N, under {min:.2} N: the pinch holds no \
+                         tape that is still stuck"
+                    ),
+                ))
+            }
+            Phase::Holding {
+                grip,
+                mut pull,
+                since,
+            } => {
+                let pulled = pull.read(cx)?;
+                if cx.now().saturating_sub(since) < HOLD {
+                    return Ok(Some(Phase::Holding { grip, pull, since }));
+                }
+                let min = self.ports.min_pull_force(cx)? / 2.0;
                 let force = pinch_force(cx)?;
                 cx.set(&self.ports.pull_force, pulled)?;
-                if force < HELD {
-                    return Err(Failure::new(
-                        "slip",
-                        "the tape slipped out of the pinch during the test pull",
-                    ));
-                }
-                if pulled < min {
+                if force < HELD || pulled < min {
                     return Err(Failure::new(
                         "slip",
                         format!(
-                            "the test pull felt {pulled:.2} N, under {min:.2} N: the pinch holds no \
-                             tape that is still stuck"
+                            "the tape slipped out of the pinch in the test pull: held still, it \
+                             pulls back with {pulled:.2} N (at least {min:.2} N expected)"
                         ),
                     ));
                 }
