@@ -10,8 +10,10 @@
 //!    u into the tape from E to a point 5 px across the line; the skin normal n comes from
 //!    the depth around E.
 //! 3. The fingertip moves over the landing point L = E − u·standoff (on the bare skin just
-//!    beyond the end), tool z along −n and x along ±u (whichever turns the wrist less),
-//!    and comes down along −n with a guarded move until it feels `contact_force`.
+//!    beyond the end), tool z along −n and x along ±u (whichever turns the wrist less;
+//!    when the arm cannot follow that move, the other: the wrist the other way round puts
+//!    the joints elsewhere, away from the singularity or limit the first runs into), and
+//!    comes down along −n with a guarded move until it feels `contact_force`.
 //!
 //! Outputs: the contact point, u, the estimated end E, and the alignment error |C − L|
 //! between where the pad touched and where it aimed (the depth estimate's error along n,
@@ -103,26 +105,43 @@ fn move_hand(cx: &mut Ctx<'_, Robot>, to: Pose) -> Result<(), Failure> {
 /// The tool pose with its pad at `pad_point` (plus `lift` along `normal`), z into the skin
 /// and x along the tape (`inward` or its opposite, whichever is the smaller turn from
 /// `current`: a half turn of the wrist for nothing could exceed the joints' speed).
-fn pad_pose(
+/// How far the tool leans towards the arm's base when no upright pose over the landing
+/// point can be reached, rad.
+const LEAN: f64 = 6.0 * PI / 180.0;
+
+/// `pose` turned about `pivot` so that the tool's z axis (along −`normal`) leans by
+/// `angle` with its far end towards `towards` (the wrist comes nearer the arm's base).
+fn leaned(pose: &Pose, pivot: &Vec3, normal: &Vec3, towards: &Vec3, angle: f64) -> Pose {
+    let across = towards - normal * towards.dot(normal);
+    let Some(axis) = normal.cross(&across).try_normalize(1e-9) else {
+        return *pose;
+    };
+    let r = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), angle);
+    let at = pivot + r * (pose.translation.vector - pivot);
+    Pose::from_parts(at.into(), r * pose.rotation)
+}
+
+fn pad_poses(
     pad_point: Vec3,
     normal: Vec3,
     inward: Vec3,
     pad: f64,
     lift: f64,
     current: &UnitQuaternion<f64>,
-) -> Pose {
+) -> [Pose; 2] {
     let z = -normal;
     let along = (inward - z * inward.dot(&z)).normalize();
     let orient = |x: Vec3| {
         UnitQuaternion::from_rotation_matrix(&Rotation3::from_basis_unchecked(&[x, z.cross(&x), z]))
     };
     let (a, b) = (orient(along), orient(-along));
-    let r = if current.angle_to(&a) <= current.angle_to(&b) {
-        a
+    let (first, second) = if current.angle_to(&a) <= current.angle_to(&b) {
+        (a, b)
     } else {
-        b
+        (b, a)
     };
-    Pose::from_parts((pad_point + normal * (pad + lift)).into(), r)
+    let at = pad_point + normal * (pad + lift);
+    [first, second].map(|r| Pose::from_parts(at.into(), r))
 }
 
 impl AlignFingertip {
@@ -221,8 +240,42 @@ impl AlignFingertip {
                 let (end, inward, normal) = self.locate(cx, near)?;
                 let landing = end - inward * standoff;
                 let current = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
-                let pose = pad_pose(landing, normal, inward, pad, CLEARANCE, &current.rotation);
-                move_hand(cx, pose)?;
+                let [pose, other] =
+                    pad_poses(landing, normal, inward, pad, CLEARANCE, &current.rotation);
+                // The nail works either way along the tape; the wrist turned the other way
+                // round takes the arm elsewhere in its joint space, away from a limit the
+                // first way runs into. Near the edge of the workspace (the elbow almost
+                // straight, where no wrist turn helps) the tool leans towards the arm's base,
+                // which bends the elbow.
+                let base = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.base();
+                let towards = base.translation.vector - landing;
+                let lean = |p: &Pose| leaned(p, &landing, &normal, &towards, LEAN);
+                let candidates = [
+                    (pose, ""),
+                    (other, "with the wrist turned the other way round"),
+                    (lean(&pose), "leaning towards the arm's base"),
+                    (lean(&other), "turned the other way round and leaning"),
+                ];
+                let mut refused: Option<Failure> = None;
+                let mut moved = false;
+                for (c, how) in candidates {
+                    match move_hand(cx, c) {
+                        Ok(()) => {
+                            if let Some(f) = &refused {
+                                cx.log(&format!("alignment move {how}: {}", f.message));
+                            }
+                            moved = true;
+                            break;
+                        }
+                        Err(f) if f.code == "unreachable" => {
+                            refused.get_or_insert(f);
+                        }
+                        Err(f) => return Err(f),
+                    }
+                }
+                if let (false, Some(f)) = (moved, refused) {
+                    return Err(f);
+                }
                 Ok(Some(Phase::Over {
                     landing,
                     inward,
