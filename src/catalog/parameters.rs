@@ -7,13 +7,14 @@ use std::sync::Arc;
 use bt_core::Value;
 use serde::{Deserialize, Serialize};
 
-/// Tape the gripper holds beyond the blade before the cut, plus what the pinch's test pull
-/// takes, mm: the first strip needs this much more pulled than its length
-/// (`trees/prepare_tape.ron`: the gripper takes the span 40 mm out).
-const FIRST_PULL_EXTRA_MM: f64 = 35.0;
+/// Tape the gripper holds beyond the blade before the cut, less what the pinch's test pull
+/// takes (it stops as soon as it feels the tape, about a millimetre), mm: the first strip
+/// needs this much more pulled than its length (`trees/prepare_tape.ron`: the gripper
+/// takes the span 40 mm out).
+const FIRST_PULL_EXTRA_MM: f64 = 40.0;
 /// The same for every later strip, taken by the end hanging at the blade (GraspTail, 12 mm
 /// in from the blade): less of it is left on the roll's side of the pinch.
-const NEXT_PULL_EXTRA_MM: f64 = 17.0;
+const NEXT_PULL_EXTRA_MM: f64 = 22.0;
 
 /// How the strips of a dressing lie (`StripSlot`'s patterns).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

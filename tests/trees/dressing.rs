@@ -116,19 +116,21 @@ fn a_grasp_beside_the_flap_misses_and_a_light_pinch_slips() {
         list(&tree, "normal"),
     );
     let erl: f64 = tree.blackboard().get("erl_mm").unwrap();
-    // 10 mm to the side of the tape's end, along the skin.
+    // 20 mm to the side of the tape's end, along the skin: past the 25 mm tape's edge by
+    // more than the pads' 4 mm reach (10 mm to the side is still on the tape).
     let v: Arc<[f64]> = tree.blackboard().get("tape_end").unwrap();
-    let beside = format!("[{}, {}, {}]", v[0], v[1] + 0.01, v[2]);
+    let beside = format!("[{}, {}, {}]", v[0], v[1] + 0.02, v[2]);
     let mut miss = load(&grasp_tree(&beside, &inward, &normal, erl, ""));
     assert_eq!(run(&mut miss, &mut robot), Finish::Done(Status::Failure));
     assert_eq!(failure(&miss), "miss");
-    // On the flap, pinching with 0.3 N: the 3 mm test pull draws it out.
+    // On the flap, pinching with 0.3 N (it holds 2·μ·0.3 = 0.3 N): a test pull that must
+    // feel 1 N draws the flap out of it.
     let mut light = load(&grasp_tree(
         &end,
         &inward,
         &normal,
         erl,
-        r#", "force": 0.3"#,
+        r#", "force": 0.3, "min_pull_force": 1.0"#,
     ));
     assert_eq!(run(&mut light, &mut robot), Finish::Done(Status::Failure));
     assert_eq!(failure(&light), "slip");
