@@ -77,7 +77,7 @@ pub fn cases() -> Vec<FaultCase> {
         ),
         c(
             "arm_fault",
-            "the gripper arm faults at 70 s (before the pad)",
+            "the gripper arm faults at 70 s (around the pad's placement)",
             Fault::ArmFault {
                 arm: FaultArm::Gripper,
                 at_s: 70.0,
