@@ -95,7 +95,8 @@ bt_core::leaf_ports! {
         mode: in Arc<str> = "position", choices(MODES), check(mode -> Mode);
         /// Contact force that ends a guarded move (unset: a plain move).
         until_force: in f64, optional, unit("N"), range(FORCE);
-        /// Envelope force limit to set before moving (stays set); capped by the body region.
+        /// Envelope force limit for this move (the envelope returns to its base limit when
+        /// the node ends); capped by the body region and the operator's ceiling.
         force_limit: in f64, optional, unit("N"), range(FORCE_LIMIT);
         /// Tool position [x, y, z] when the move ended.
         reached: out Arc<[f64]>, unit("m");

@@ -80,7 +80,7 @@ bt_core::leaf_ports! {
         /// Gripper speed limit while placing.
         speed_mm_s: in f64 = 20.0, unit("mm/s"), range(1.0..=100.0),
             renamed_from("speed", "m/s", MM_PER_M);
-        /// Envelope force limit to set first (stays set).
+        /// Envelope force limit for this node (the envelope returns to its base limit when it ends).
         force_limit: in f64, optional, unit("N"), range(FORCE_LIMIT);
         /// Coverage below this fails the node; the paper calls < 0.7 inadequate.
         min_coverage: in f64 = 0.7, range(Range::new(0.0, 1.0).named("a fraction"));

@@ -57,7 +57,7 @@ bt_core::leaf_ports! {
         /// Fingertip speed along the strip.
         speed_mm_s: in f64 = 20.0, unit("mm/s"), range(SLOW_SPEED),
             renamed_from("speed", "m/s", MM_PER_M);
-        /// Envelope force limit to set first (stays set).
+        /// Envelope force limit for this node (the envelope returns to its base limit when it ends).
         force_limit: in f64, optional, unit("N"), range(FORCE_LIMIT);
         /// Which arm presses: the hand's fingertip or the gripper's closed pads.
         arm: in Arc<str> = "hand", choices(ARMS), check(arm_id -> ArmId);
