@@ -11,9 +11,10 @@
 //!    the depth around E.
 //! 3. The fingertip moves over the landing point L = E − u·standoff (on the bare skin just
 //!    beyond the end), tool z along −n and x along ±u (whichever turns the wrist less;
-//!    when the arm cannot follow that move, the other: the wrist the other way round puts
-//!    the joints elsewhere, away from the singularity or limit the first runs into), and
-//!    comes down along −n with a guarded move until it feels `contact_force`.
+//!    when the arm cannot follow that move, the other way round, then each leaning 6°
+//!    towards the arm's base: near the workspace's edge the elbow is almost straight and
+//!    only the lean bends it), and comes down along −n with a guarded move until it feels
+//!    `contact_force`.
 //!
 //! Outputs: the contact point, u, the estimated end E, and the alignment error |C − L|
 //! between where the pad touched and where it aimed (the depth estimate's error along n,
@@ -103,9 +104,6 @@ fn move_hand(cx: &mut Ctx<'_, Robot>, to: Pose) -> Result<(), Failure> {
     straight(cx, ArmId::Hand, to, SPEED, "alignment move")
 }
 
-/// The tool pose with its pad at `pad_point` (plus `lift` along `normal`), z into the skin
-/// and x along the tape (`inward` or its opposite, whichever is the smaller turn from
-/// `current`: a half turn of the wrist for nothing could exceed the joints' speed).
 /// How far the tool leans towards the arm's base when no upright pose over the landing
 /// point can be reached, rad.
 const LEAN: f64 = 6.0 * PI / 180.0;
@@ -122,6 +120,9 @@ fn leaned(pose: &Pose, pivot: &Vec3, normal: &Vec3, towards: &Vec3, angle: f64) 
     Pose::from_parts(at.into(), r * pose.rotation)
 }
 
+/// The tool poses with the pad at `pad_point` (plus `lift` along `normal`), z into the
+/// skin and x along the tape: `inward` or its opposite, the smaller turn from `current`
+/// first (a half turn of the wrist for nothing could exceed the joints' speed).
 fn pad_poses(
     pad_point: Vec3,
     normal: Vec3,
