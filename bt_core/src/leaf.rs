@@ -4,6 +4,7 @@ use std::time::Duration;
 
 use crate::blackboard::Blackboard;
 use crate::observer::Observer;
+use crate::operator::Operator;
 use crate::ports::{Input, Output, Source};
 use crate::status::{Failure, NodeResult};
 use crate::tree::NodeId;
@@ -35,6 +36,7 @@ pub struct Ctx<'a, W: ?Sized> {
     pub(crate) node: NodeId,
     pub(crate) path: &'a str,
     pub(crate) observers: &'a mut [Box<dyn Observer>],
+    pub(crate) operator: &'a dyn Operator,
 }
 
 impl<W: ?Sized> Ctx<'_, W> {
@@ -149,6 +151,11 @@ impl<W: ?Sized> Ctx<'_, W> {
                 .map_err(|e| port_failure(port.name, e)),
             None => Ok(()),
         }
+    }
+
+    /// Who answers this tree's questions (see [`crate::Tree::set_operator`]).
+    pub fn operator(&self) -> &dyn Operator {
+        self.operator
     }
 
     /// The whole blackboard, read-only.

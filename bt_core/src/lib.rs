@@ -14,6 +14,7 @@ pub mod export;
 pub mod leaf;
 pub mod manifest;
 pub mod observer;
+pub mod operator;
 pub mod ports;
 pub mod registry;
 pub mod status;
@@ -28,6 +29,7 @@ pub use manifest::{
     BLACKBOARD_FAILURE, FailureSpec, NodeKind, NodeManifest, PLAIN_FAILURE, PORT_FAILURE,
     PortDirection, PortSpec,
 };
+pub use operator::{Answer, AutoApprove, Operator, Question, Ticket};
 pub use observer::{ConsoleObserver, Observer, OwnedTransition, Transition, TransitionLog};
 pub use ports::{BuildError, InOut, Input, Output, PortBindings, Range, Renamed, unit_name};
 pub use registry::{Registry, RegistryError};

@@ -74,6 +74,11 @@ pub struct Args {
     /// Do not print log lines and transitions while running.
     #[arg(long, short)]
     quiet: bool,
+    /// Approve every `Confirm` gate without asking (CI). Without it a gate is asked at
+    /// the terminal when standard input is one, and approved automatically (logged and
+    /// recorded as such) when it is not.
+    #[arg(long, short = 'y')]
+    yes: bool,
 }
 
 /// A tick period: a duration greater than zero (zero would never let time pass).
@@ -244,7 +249,8 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         max_time: args.max_time,
         realtime: args.realtime,
     })
-    .live(!args.quiet);
+    .live(!args.quiet)
+    .operator(crate::run::operator::for_command_line(args.yes));
     if let Some(id) = &id {
         run = run.procedure(id);
     }

@@ -3,8 +3,11 @@
 //! the report. This is the one place where a run's metadata and recorder are made.
 
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
 
-use bt_core::Tree;
+use bt_core::{Operator, Tree};
 
 use crate::error::Error;
 use crate::record::{Recorder, RunMeta};
@@ -30,13 +33,19 @@ pub struct Recording {
     pub files: TreeFiles,
 }
 
+/// Called after every tick with the world and the robot's time (a console's live view).
+pub type TickHook = Box<dyn FnMut(&mut World, Duration) + Send>;
+
 /// How to run a tree, besides the tree and the world.
-#[derive(Clone, Debug, Default)]
+#[derive(Default)]
 pub struct Run {
     procedure: Option<String>,
     live: bool,
     record: Option<Recording>,
     settings: Settings,
+    operator: Option<Arc<dyn Operator>>,
+    stop: Option<Arc<AtomicBool>>,
+    each_tick: Option<TickHook>,
 }
 
 /// What a run did.
@@ -51,6 +60,8 @@ pub struct Ran {
     pub steps: StepLog,
     /// The recording and its size in bytes, when recorded.
     pub recorded: Option<(PathBuf, u64)>,
+    /// The safe abort run after a [`Run::stop_with_abort`] stop, when there was one.
+    pub stopped: Option<super::stop::Stopped>,
 }
 
 impl Run {
@@ -80,6 +91,26 @@ impl Run {
         self
     }
 
+    /// Who answers the tree's `Confirm` gates (default: the tree's own, which approves).
+    pub fn operator(mut self, operator: Arc<dyn Operator>) -> Self {
+        self.operator = Some(operator);
+        self
+    }
+
+    /// Stop when `flag` is set (instead of at Ctrl-C): the tree is halted, then a
+    /// `SafeAbort` runs in the same world, recorded too, since halting the tree alone
+    /// would leave the arms where they were (the tree's own abort branch never runs).
+    pub fn stop_with_abort(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.stop = Some(flag);
+        self
+    }
+
+    /// Call `hook` after every tick, the abort's too.
+    pub fn each_tick(mut self, hook: TickHook) -> Self {
+        self.each_tick = Some(hook);
+        self
+    }
+
     /// Run `tree` in `world` until it finishes, then report; a recording gets the report
     /// as its summary and is finalised, whatever the outcome.
     pub fn execute(self, tree: &mut Tree<Robot>, world: &mut World) -> Result<Ran, Error> {
@@ -88,7 +119,13 @@ impl Run {
             live,
             record,
             settings,
+            operator,
+            stop,
+            mut each_tick,
         } = self;
+        if let Some(o) = operator {
+            tree.set_operator(o);
+        }
         let mut recorder = match &record {
             Some(r) => Some(start_recording(r, procedure.as_deref(), tree, world)?),
             None => None,
@@ -106,11 +143,25 @@ impl Run {
         if live {
             tree.add_observer(Box::new(Progress::stderr(tree.nodes())));
         }
-        let outcome = match recorder.as_mut() {
-            Some(r) => tick_loop::run_with(tree, world, &settings, &mut |world, now| {
-                r.after_tick(world.robot(), now)
-            }),
-            None => tick_loop::run(tree, world, &settings),
+        let mut on_tick = |world: &mut World, now: Duration| {
+            if let Some(r) = recorder.as_mut() {
+                r.after_tick(world.robot(), now);
+            }
+            if let Some(h) = each_tick.as_mut() {
+                h(world, now);
+            }
+        };
+        let (outcome, stopped) = match &stop {
+            Some(flag) => {
+                let outcome = tick_loop::run_until(tree, world, &settings, flag, &mut on_tick);
+                let stopped = if outcome.interrupted {
+                    Some(super::stop::safe_abort(world, &settings, &mut on_tick)?)
+                } else {
+                    None
+                };
+                (outcome, stopped)
+            }
+            None => (tick_loop::run_with(tree, world, &settings, &mut on_tick), None),
         };
         // The strips as they lie at the end, failed run or not (the simulator's truth).
         let strips = world
@@ -131,7 +182,13 @@ impl Run {
             estimates: &estimates,
         });
         let recorded = match (recorder, record) {
-            (Some(r), Some(to)) => Some((to.path, r.finish(&serde_json::to_value(&report)?)?)),
+            (Some(r), Some(to)) => {
+                let mut summary = serde_json::to_value(&report)?;
+                if let (Some(s), serde_json::Value::Object(o)) = (&stopped, &mut summary) {
+                    o.insert("stopped".into(), serde_json::to_value(s)?);
+                }
+                Some((to.path, r.finish(&summary)?))
+            }
             _ => None,
         };
         Ok(Ran {
@@ -140,6 +197,7 @@ impl Run {
             telemetry,
             steps,
             recorded,
+            stopped,
         })
     }
 }

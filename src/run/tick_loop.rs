@@ -179,6 +179,12 @@ pub fn run_until(
         }
         time.follow(robot);
         pace.wait_until(robot.clock().now().saturating_sub(start));
+        // A person deciding at a gate decides in their own time: while a question waits,
+        // the world goes on no faster than real time, so that a gate's timeout is the
+        // operator's time too (the robot holds still; the patient does not freeze).
+        if !settings.realtime && tree.operator().waiting() {
+            std::thread::sleep(settings.tick);
+        }
     }
 }
 

@@ -2,6 +2,7 @@
 
 mod always;
 mod check_blackboard;
+mod confirm;
 mod log;
 mod set_blackboard;
 mod wait;
@@ -9,7 +10,7 @@ mod wait;
 use crate::registry::Registry;
 
 impl<W: ?Sized + 'static> Registry<W> {
-    /// A registry with the generic built-in leaves (AlwaysSuccess, Wait, Log, …).
+    /// A registry with the generic built-in leaves (AlwaysSuccess, Wait, Log, Confirm, …).
     pub fn with_builtins() -> Self {
         let mut r = Self::new();
         // The names are fixed and distinct, so registration cannot fail; a failure would
@@ -20,6 +21,7 @@ impl<W: ?Sized + 'static> Registry<W> {
             log::register(&mut r),
             set_blackboard::register(&mut r),
             check_blackboard::register(&mut r),
+            confirm::register(&mut r),
         ];
         debug_assert!(results.iter().all(Result::is_ok), "{results:?}");
         r

@@ -69,6 +69,7 @@ impl<W: ?Sized> Tree<W> {
             info,
             bb,
             observers,
+            operator,
             now,
             ..
         } = self;
@@ -79,6 +80,7 @@ impl<W: ?Sized> Tree<W> {
             node: NodeId(id as u32),
             path: &info[id].path,
             observers,
+            operator: operator.as_ref(),
         };
         f(leaves[index].as_mut(), &mut cx)
     }

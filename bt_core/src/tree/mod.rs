@@ -22,6 +22,7 @@ use crate::clock::{Clock, ManualClock};
 use crate::leaf::Leaf;
 use crate::manifest::NodeKind;
 use crate::observer::{Observer, Transition};
+use crate::operator::{AutoApprove, Operator};
 use crate::status::{Failure, NodeStatus, Status};
 use crate::value::Value;
 
@@ -120,6 +121,7 @@ pub struct Tree<W: ?Sized> {
     pub(crate) doc: String,
     clock: Arc<dyn Clock>,
     observers: Vec<Box<dyn Observer>>,
+    pub(crate) operator: Arc<dyn Operator>,
     failure: Option<(u32, Failure)>,
     now: Duration,
 }
@@ -145,6 +147,7 @@ impl<W: ?Sized> Tree<W> {
             doc,
             clock: Arc::new(ManualClock::new()),
             observers: Vec::new(),
+            operator: Arc::new(AutoApprove::default()),
             failure: None,
             now: Duration::ZERO,
         }
@@ -153,6 +156,17 @@ impl<W: ?Sized> Tree<W> {
     /// Use this clock for Timeout, Delay, Wait and transition times (default: a frozen manual clock).
     pub fn set_clock(&mut self, clock: Arc<dyn Clock>) {
         self.clock = clock;
+    }
+
+    /// Who answers the tree's questions (`Confirm`); by default nobody is asked and
+    /// every question is approved, which `Confirm` logs.
+    pub fn set_operator(&mut self, operator: Arc<dyn Operator>) {
+        self.operator = operator;
+    }
+
+    /// The operator answering the tree's questions.
+    pub fn operator(&self) -> &Arc<dyn Operator> {
+        &self.operator
     }
 
     /// Add an observer of transitions and log lines.
