@@ -12,6 +12,7 @@
 
 pub mod catalog;
 pub mod cli;
+pub mod console;
 pub mod coverage;
 pub mod demos;
 pub mod error;

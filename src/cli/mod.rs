@@ -15,10 +15,12 @@ mod plan;
 mod procedure_arg;
 mod procedures;
 mod run;
+mod serve;
 mod site_arg;
 mod test;
 mod train;
 mod tree_load;
+mod users;
 mod validate;
 
 use std::ffi::OsString;
@@ -69,6 +71,10 @@ enum Command {
     Coverage(coverage::Args),
     /// Run the tree tests (`*.test.ron`) and report which expectations held.
     Test(test::Args),
+    /// Serve the clinician's console, a local web app (patients, preview, live runs).
+    Serve(serve::Args),
+    /// Manage the console's users.
+    Users(users::Args),
 }
 
 /// Run the command line of this process.
@@ -136,5 +142,7 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Result<Exit, CliError> {
         Command::Inspect(a) => inspect::run(&a, io),
         Command::Coverage(a) => coverage::run(&a, io),
         Command::Test(a) => test::run(&a, io),
+        Command::Serve(a) => serve::run(&a, io),
+        Command::Users(a) => users::run(&a, io),
     }
 }

@@ -1,0 +1,57 @@
+//! The frame every page shares, and HTML escaping.
+
+use axum::http::StatusCode;
+
+use crate::console::db::User;
+
+/// Escape text for HTML.
+pub fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&#39;"),
+            c => o.push(c),
+        }
+    }
+    o
+}
+
+/// A page: the header with the user and the CSRF token (for scripts), then `body`.
+pub fn page(title: &str, user: Option<&User>, body: &str) -> String {
+    let (who, csrf) = match user {
+        Some(u) => (
+            format!(
+                r#"<span class="who">{} ({})</span><form method="post" action="/logout" class="inline"><input type="hidden" name="csrf" value="{}"><button>Log out</button></form>"#,
+                esc(&u.name),
+                u.role.as_str(),
+                esc(&u.csrf)
+            ),
+            esc(&u.csrf),
+        ),
+        None => (String::new(), String::new()),
+    };
+    format!(
+        r#"<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="csrf" content="{csrf}"><title>{t} — redress</title><link rel="stylesheet" href="/assets/console.css"></head><body><header><a href="/patients" class="brand">redress console</a>{who}</header><main><h1>{t}</h1>{body}</main></body></html>"#,
+        t = esc(title)
+    )
+}
+
+/// The page of a failed request: its status and what went wrong.
+pub fn error_page(status: StatusCode, message: &str) -> String {
+    page(
+        &format!(
+            "{} {}",
+            status.as_u16(),
+            status.canonical_reason().unwrap_or("")
+        ),
+        None,
+        &format!(
+            r#"<p class="error" id="error">{}</p><p><a href="/patients">Back</a></p>"#,
+            esc(message)
+        ),
+    )
+}

@@ -1,0 +1,7 @@
+//! The console's pages, as HTML strings (no template engine: a few small pages).
+
+pub mod layout;
+pub mod live;
+pub mod login;
+pub mod patients;
+pub mod report;

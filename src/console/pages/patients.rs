@@ -1,0 +1,147 @@
+//! Patients: the list, one patient's page (notes, skin, history) and the new-run form
+//! (site on a body picture, parameters with per-field errors, the checklist).
+
+use std::collections::HashMap;
+
+use super::layout::esc;
+use crate::catalog::Catalog;
+use crate::console::db::{Patient, RunRow, Skin};
+
+/// The list and the form that adds a patient.
+pub fn list(patients: &[Patient], csrf: &str, error: Option<&str>) -> String {
+    let mut b = String::from(
+        r#"<table id="patients"><tr><th>Patient</th><th>Skin</th><th>Notes</th></tr>"#,
+    );
+    for p in patients {
+        b.push_str(&format!(
+            r#"<tr><td><a href="/patients/{}">{}</a></td><td>{}</td><td>{}</td></tr>"#,
+            p.id,
+            esc(&p.pseudonym),
+            p.skin.as_str(),
+            esc(&p.notes)
+        ));
+    }
+    b.push_str("</table>");
+    let err = error.map_or(String::new(), |e| {
+        format!(r#"<p class="error" id="error">{}</p>"#, esc(e))
+    });
+    b.push_str(&format!(
+        r#"<h2>New patient</h2>{err}<form method="post" action="/patients" class="card"><input type="hidden" name="csrf" value="{csrf}"><label>Pseudonymous id <input name="pseudonym" id="pseudonym" required maxlength="40" pattern="[A-Za-z0-9_-]+"></label><label>Notes <textarea name="notes" maxlength="2000"></textarea></label><fieldset><legend>Skin</legend><label><input type="radio" name="skin" value="normal" checked> normal</label><label><input type="radio" name="skin" value="fragile" id="fragile"> fragile (every force limit lowered to the fragile-skin ceiling)</label></fieldset><button id="add-patient">Add patient</button></form>"#,
+        csrf = esc(csrf)
+    ));
+    b
+}
+
+/// Where each site is drawn on the body picture (x, y in a 200×400 view).
+fn site_spot(id: &str) -> (u32, u32) {
+    match id {
+        "hip" => (70, 190),
+        "sole" => (128, 385),
+        "heel" => (72, 378),
+        _ => (128, 310),
+    }
+}
+
+/// A front-view body outline with one clickable spot per catalog procedure.
+fn body_picture(catalog: &Catalog, chosen: &str) -> String {
+    let mut s = String::from(
+        r##"<svg id="body" viewBox="0 0 200 400" width="200" height="400" role="img" aria-label="Body: choose the wound site"><g fill="#f1dcc8" stroke="#8a6b55"><circle cx="100" cy="35" r="25"/><rect x="70" y="62" width="60" height="120" rx="18"/><rect x="45" y="70" width="18" height="110" rx="9"/><rect x="137" y="70" width="18" height="110" rx="9"/><rect x="72" y="180" width="24" height="195" rx="10"/><rect x="104" y="180" width="24" height="195" rx="10"/><ellipse cx="84" cy="382" rx="16" ry="7"/><ellipse cx="116" cy="382" rx="16" ry="7"/></g>"##,
+    );
+    for p in &catalog.procedures {
+        let (x, y) = site_spot(&p.id);
+        let on = if p.id == chosen { " chosen" } else { "" };
+        s.push_str(&format!(
+            r#"<g class="site{on}" data-site="{id}" onclick="document.getElementById('site-{id}').checked=true;document.querySelectorAll('#body .site').forEach(g=>g.classList.toggle('chosen',g.dataset.site=='{id}'))"><circle cx="{x}" cy="{y}" r="9"/><text x="{tx}" y="{ty}">{id}</text></g>"#,
+            id = esc(&p.id),
+            tx = x + 12,
+            ty = y + 4
+        ));
+    }
+    s.push_str("</svg>");
+    s
+}
+
+/// The values and errors of the new-run form.
+#[derive(Clone, Debug, Default)]
+pub struct RunForm {
+    /// Field → value as typed.
+    pub values: HashMap<String, String>,
+    /// Field → what is wrong with it.
+    pub errors: HashMap<String, String>,
+}
+
+/// One patient: notes and skin, the new-run form, and every run.
+pub fn patient(
+    p: &Patient,
+    runs: &[RunRow],
+    catalog: &Catalog,
+    csrf: &str,
+    form: &RunForm,
+) -> String {
+    let csrf = esc(csrf);
+    let checked = |s: Skin| if p.skin == s { " checked" } else { "" };
+    let mut b = format!(
+        r#"<form method="post" action="/patients/{id}" class="card"><input type="hidden" name="csrf" value="{csrf}"><label>Notes <textarea name="notes" maxlength="2000">{notes}</textarea></label><fieldset><legend>Skin</legend><label><input type="radio" name="skin" value="normal"{n}> normal</label><label><input type="radio" name="skin" value="fragile"{f}> fragile</label></fieldset><button>Save</button></form>"#,
+        id = p.id,
+        notes = esc(&p.notes),
+        n = checked(Skin::Normal),
+        f = checked(Skin::Fragile),
+    );
+    let v = |k: &str, d: &str| esc(form.values.get(k).map_or(d, String::as_str));
+    let e = |k: &str| {
+        form.errors.get(k).map_or(String::new(), |m| {
+            format!(
+                r#"<span class="field-error" id="error-{k}">{}</span>"#,
+                esc(m)
+            )
+        })
+    };
+    let chosen = form
+        .values
+        .get("procedure")
+        .cloned()
+        .unwrap_or_else(|| "leg".into());
+    let mut radios = String::new();
+    for pr in &catalog.procedures {
+        radios.push_str(&format!(
+            r#"<label><input type="radio" name="procedure" id="site-{id}" value="{id}"{c}> {t}</label>"#,
+            id = esc(&pr.id),
+            t = esc(&pr.title),
+            c = if pr.id == chosen { " checked" } else { "" }
+        ));
+    }
+    let defaults = catalog.find(&chosen).map(|p| p.parameters);
+    let d = |f: fn(&crate::catalog::Parameters) -> f64| {
+        defaults
+            .as_ref()
+            .map_or(String::new(), |p| format!("{}", f(p)))
+    };
+    b.push_str(&format!(
+        r#"<h2>New redressing</h2><form method="post" action="/patients/{id}/runs" class="card run-form" id="run-form"><input type="hidden" name="csrf" value="{csrf}"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Dressing</legend><label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><fieldset><legend>Before Start</legend><label><input type="checkbox" name="check_pad" id="check_pad" value="on"> Gauze pad in the gripper</label><label><input type="checkbox" name="check_tape" id="check_tape" value="on"> Tape on the dispenser</label><label><input type="checkbox" name="check_patient" id="check_patient" value="on"> Patient positioned and told</label>{ce}</fieldset><button id="start" class="big">Start</button></div></div></form>"#,
+        id = p.id,
+        body = body_picture(catalog, &chosen),
+        pe = e("procedure"),
+        strips = v("strips", &defaults.map_or(String::new(), |p| p.strips.to_string())),
+        se = e("strips"),
+        len = v("strip_length_mm", &d(|p| p.strip_length_mm)),
+        le = e("strip_length_mm"),
+        gauze = v("gauze_mm", &d(|p| p.gauze_mm)),
+        ge = e("gauze_mm"),
+        spacing = v("spacing_mm", &d(|p| p.spacing_mm)),
+        spe = e("spacing_mm"),
+        ce = e("checklist"),
+    ));
+    b.push_str(r#"<h2>History</h2><table id="history"><tr><th>Run</th><th>Started</th><th>By</th><th>Procedure</th><th>Outcome</th></tr>"#);
+    for r in runs {
+        b.push_str(&format!(
+            r#"<tr><td><a href="/runs/{id}">{id}</a></td><td class="date" data-t="{t}">{t}</td><td>{by}</td><td>{pr}</td><td>{o}</td></tr>"#,
+            id = r.id,
+            t = r.started_at,
+            by = esc(&r.operator),
+            pr = esc(&r.procedure),
+            o = esc(r.outcome.as_deref().unwrap_or("running"))
+        ));
+    }
+    b.push_str("</table><script>document.querySelectorAll('.date').forEach(e=>e.textContent=new Date(e.dataset.t*1000).toLocaleString())</script>");
+    b
+}

@@ -1,0 +1,382 @@
+//! The console's routes: pages, forms and the live event stream. Every page but the
+//! login needs a session; every POST needs the session's CSRF token.
+
+use std::collections::HashMap;
+use std::convert::Infallible;
+use std::sync::atomic::Ordering;
+
+use axum::Router;
+use axum::extract::{DefaultBodyLimit, Form, Path, State};
+use axum::http::header::{CACHE_CONTROL, CONTENT_TYPE, SET_COOKIE};
+use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::{Html, IntoResponse, Redirect, Response};
+use axum::routing::{get, post};
+use bt_core::Answer;
+use futures_util::stream::Stream;
+
+use crate::console::auth::{self, LoggedIn};
+use crate::console::db::Skin;
+use crate::console::error::HttpError;
+use crate::console::pages::{layout::page, live, login, patients, report};
+use crate::console::plain_report::PlainReport;
+use crate::console::state::AppState;
+use crate::console::{assets, start_run};
+
+/// Largest request body accepted (forms are small): larger ones get 413.
+const BODY_LIMIT: usize = 16 * 1024;
+
+/// A form's fields, each checked by the handler that reads it.
+type Fields = HashMap<String, String>;
+
+/// Every route of the console.
+pub fn router(state: AppState) -> Router {
+    Router::new()
+        .route("/", get(|| async { Redirect::to("/patients") }))
+        .route("/login", get(login_page).post(login_post))
+        .route("/logout", post(logout))
+        .route("/patients", get(patients_page).post(patients_post))
+        .route("/patients/{id}", get(patient_page).post(patient_edit))
+        .route("/patients/{id}/runs", post(run_start))
+        .route("/runs/{id}", get(run_page))
+        .route("/runs/{id}/report", get(report_page))
+        .route("/runs/{id}/confirm", post(run_confirm))
+        .route("/runs/{id}/stop", post(run_stop))
+        .route("/api/runs/{id}/events", get(run_events))
+        .route("/assets/{name}", get(asset))
+        .fallback(|| async { HttpError::not_found("page") })
+        .layer(DefaultBodyLimit::max(BODY_LIMIT))
+        .with_state(state)
+}
+
+fn field<'a>(f: &'a Fields, name: &str) -> Result<&'a str, HttpError> {
+    f.get(name)
+        .map(String::as_str)
+        .ok_or_else(|| HttpError::bad(format!("the form has no field '{name}'")))
+}
+
+fn csrf(user: &LoggedIn, f: &Fields) -> Result<(), HttpError> {
+    auth::check_csrf(&user.0, f.get("csrf").map_or("", String::as_str))
+}
+
+async fn asset(Path(name): Path<String>) -> Response {
+    match assets::get(&name) {
+        Some((mime, body)) => {
+            ([(CONTENT_TYPE, mime), (CACHE_CONTROL, "no-cache")], body).into_response()
+        }
+        None => HttpError::not_found(format!("asset '{name}'")).into_response(),
+    }
+}
+
+async fn login_page() -> Html<String> {
+    Html(login::login(None))
+}
+
+async fn login_post(
+    State(s): State<AppState>,
+    Form(f): Form<Fields>,
+) -> Result<Response, HttpError> {
+    let name = field(&f, "name")?;
+    let password = field(&f, "password")?;
+    let found = s.db.password_of(name)?;
+    let Some((id, hash)) = found.filter(|(_, h)| auth::verify_password(password, h)) else {
+        s.db.audit(Some(name), "login.failed", "")?;
+        return Ok((
+            axum::http::StatusCode::UNAUTHORIZED,
+            Html(login::login(Some("Unknown name or wrong password."))),
+        )
+            .into_response());
+    };
+    let _ = hash;
+    let token = auth::token();
+    s.db.open_session(id, &token, &auth::token())?;
+    s.db.audit(Some(name), "login", "")?;
+    Ok((
+        [(SET_COOKIE, auth::session_cookie(&token))],
+        Redirect::to("/patients"),
+    )
+        .into_response())
+}
+
+async fn logout(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    parts: axum::http::request::Parts,
+    Form(f): Form<Fields>,
+) -> Result<Response, HttpError> {
+    csrf(&user, &f)?;
+    if let Some(t) = auth::session_token(&parts) {
+        s.db.close_session(&t)?;
+    }
+    s.db.audit(Some(&user.0.name), "logout", "")?;
+    Ok((
+        [(SET_COOKIE, auth::cleared_cookie())],
+        Redirect::to("/login"),
+    )
+        .into_response())
+}
+
+async fn patients_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+) -> Result<Html<String>, HttpError> {
+    let list = s.db.patients()?;
+    Ok(Html(page(
+        "Patients",
+        Some(&user.0),
+        &patients::list(&list, &user.0.csrf, None),
+    )))
+}
+
+async fn patients_post(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Form(f): Form<Fields>,
+) -> Result<Response, HttpError> {
+    csrf(&user, &f)?;
+    let pseudonym = field(&f, "pseudonym")?.trim();
+    let notes = f.get("notes").map_or("", String::as_str);
+    let skin = Skin::parse(field(&f, "skin")?)
+        .ok_or_else(|| HttpError::bad("skin must be 'normal' or 'fragile'"))?;
+    let bad = if pseudonym.is_empty() || pseudonym.len() > 40 {
+        Some("The pseudonymous id must be 1–40 characters.")
+    } else if !pseudonym
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        Some("The pseudonymous id may hold letters, digits, '-' and '_' only (no names).")
+    } else if notes.len() > 2000 {
+        Some("Notes are at most 2000 characters.")
+    } else {
+        None
+    };
+    let result = match bad {
+        Some(m) => Err(m.to_owned()),
+        None => {
+            s.db.add_patient(pseudonym, notes, skin)
+                .map_err(|e| e.to_string())
+        }
+    };
+    match result {
+        Ok(id) => {
+            s.db.audit(Some(&user.0.name), "patient.create", pseudonym)?;
+            Ok(Redirect::to(&format!("/patients/{id}")).into_response())
+        }
+        Err(m) => {
+            let list = s.db.patients()?;
+            Ok((
+                axum::http::StatusCode::BAD_REQUEST,
+                Html(page(
+                    "Patients",
+                    Some(&user.0),
+                    &patients::list(&list, &user.0.csrf, Some(&m)),
+                )),
+            )
+                .into_response())
+        }
+    }
+}
+
+async fn patient_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+) -> Result<Html<String>, HttpError> {
+    let p =
+        s.db.patient(id)?
+            .ok_or_else(|| HttpError::not_found(format!("patient {id}")))?;
+    let runs = s.db.runs_of(id)?;
+    let body = patients::patient(
+        &p,
+        &runs,
+        &s.catalog,
+        &user.0.csrf,
+        &patients::RunForm::default(),
+    );
+    Ok(Html(page(
+        &format!("Patient {}", p.pseudonym),
+        Some(&user.0),
+        &body,
+    )))
+}
+
+async fn patient_edit(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Form(f): Form<Fields>,
+) -> Result<Response, HttpError> {
+    csrf(&user, &f)?;
+    let notes = f.get("notes").map_or("", String::as_str);
+    if notes.len() > 2000 {
+        return Err(HttpError::bad("notes are at most 2000 characters"));
+    }
+    let skin = Skin::parse(field(&f, "skin")?)
+        .ok_or_else(|| HttpError::bad("skin must be 'normal' or 'fragile'"))?;
+    if !s.db.edit_patient(id, notes, skin)? {
+        return Err(HttpError::not_found(format!("patient {id}")));
+    }
+    s.db.audit(
+        Some(&user.0.name),
+        "patient.edit",
+        &format!("patient {id}: skin {}", skin.as_str()),
+    )?;
+    Ok(Redirect::to(&format!("/patients/{id}")).into_response())
+}
+
+async fn run_start(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Form(f): Form<Fields>,
+) -> Result<Response, HttpError> {
+    csrf(&user, &f)?;
+    let p =
+        s.db.patient(id)?
+            .ok_or_else(|| HttpError::not_found(format!("patient {id}")))?;
+    match start_run::start(&s, &user.0, &p, &f)? {
+        Ok(run) => Ok(Redirect::to(&format!("/runs/{run}")).into_response()),
+        Err(form) => {
+            let runs = s.db.runs_of(id)?;
+            let body = patients::patient(&p, &runs, &s.catalog, &user.0.csrf, &form);
+            Ok((
+                axum::http::StatusCode::BAD_REQUEST,
+                Html(page(
+                    &format!("Patient {}", p.pseudonym),
+                    Some(&user.0),
+                    &body,
+                )),
+            )
+                .into_response())
+        }
+    }
+}
+
+async fn run_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+) -> Result<Response, HttpError> {
+    let run =
+        s.db.run(id)?
+            .ok_or_else(|| HttpError::not_found(format!("run {id}")))?;
+    if s.hub.get(id).is_some() {
+        return Ok(Html(page(
+            &format!("Run {id}: {}", run.procedure),
+            Some(&user.0),
+            &live::live(id),
+        ))
+        .into_response());
+    }
+    Ok(Redirect::to(&format!("/runs/{id}/report")).into_response())
+}
+
+async fn report_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+) -> Result<Html<String>, HttpError> {
+    let run =
+        s.db.run(id)?
+            .ok_or_else(|| HttpError::not_found(format!("run {id}")))?;
+    let patient =
+        s.db.patient(run.patient_id)?
+            .map(|p| p.pseudonym)
+            .unwrap_or_default();
+    let r: Option<PlainReport> = run
+        .report
+        .as_deref()
+        .and_then(|j| serde_json::from_str(j).ok());
+    Ok(Html(page(
+        &format!("Report of run {id}"),
+        Some(&user.0),
+        &report::report(&run, &patient, r.as_ref()),
+    )))
+}
+
+async fn run_confirm(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Form(f): Form<Fields>,
+) -> Result<Response, HttpError> {
+    csrf(&user, &f)?;
+    let live = s
+        .hub
+        .get(id)
+        .ok_or_else(|| HttpError::not_found(format!("run {id} in progress")))?;
+    let ticket: u64 = field(&f, "ticket")?
+        .parse()
+        .map_err(|_| HttpError::bad("ticket must be a whole number"))?;
+    let answer = match field(&f, "answer")? {
+        "approve" => Answer::Approved {
+            by: user.0.name.clone(),
+        },
+        "refuse" => Answer::Refused {
+            by: user.0.name.clone(),
+            reason: f
+                .get("reason")
+                .cloned()
+                .unwrap_or_else(|| "refused in the console".into()),
+        },
+        other => {
+            return Err(HttpError::bad(format!(
+                "answer must be 'approve' or 'refuse', found '{other}'"
+            )));
+        }
+    };
+    let what = if matches!(answer, Answer::Approved { .. }) {
+        "confirm"
+    } else {
+        "refuse"
+    };
+    if !live.operator.answer_with(ticket, answer) {
+        return Err(HttpError {
+            status: axum::http::StatusCode::CONFLICT,
+            message: "that question is no longer waiting".into(),
+        });
+    }
+    s.db.audit(
+        Some(&user.0.name),
+        what,
+        &format!("run {id}, question {ticket}"),
+    )?;
+    Ok(axum::http::StatusCode::NO_CONTENT.into_response())
+}
+
+async fn run_stop(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Form(f): Form<Fields>,
+) -> Result<Response, HttpError> {
+    csrf(&user, &f)?;
+    let live = s
+        .hub
+        .get(id)
+        .ok_or_else(|| HttpError::not_found(format!("run {id} in progress")))?;
+    live.stop.store(true, Ordering::Relaxed);
+    s.db.audit(Some(&user.0.name), "stop", &format!("run {id}"))?;
+    Ok(axum::http::StatusCode::NO_CONTENT.into_response())
+}
+
+async fn run_events(
+    State(s): State<AppState>,
+    _user: LoggedIn,
+    Path(id): Path<i64>,
+) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, HttpError> {
+    let live = s
+        .hub
+        .get(id)
+        .ok_or_else(|| HttpError::not_found(format!("run {id} in progress")))?;
+    let rx = live.tx.subscribe();
+    // The current snapshot first, then each new one; a slow browser skips to the latest.
+    let stream = futures_util::stream::unfold((rx, true), |(mut rx, first)| async move {
+        if !first && rx.changed().await.is_err() {
+            return None;
+        }
+        let snap = rx.borrow_and_update().clone();
+        let data = serde_json::to_string(&snap).unwrap_or_default();
+        Some((Ok(Event::default().data(data)), (rx, false)))
+    });
+    Ok(Sse::new(stream).keep_alive(KeepAlive::default()))
+}

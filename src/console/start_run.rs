@@ -1,0 +1,123 @@
+//! The new-run form: its fields checked against the catalog's ranges (each error beside
+//! its field), the checklist ticked, then the run started and its history row written.
+
+use std::collections::HashMap;
+
+use crate::console::db::{Patient, Skin, User};
+use crate::console::error::ConsoleError;
+use crate::console::pages::patients::RunForm;
+use crate::console::runner;
+use crate::console::state::AppState;
+use crate::output_file::create_new_numbered;
+
+/// The fields of the form that become parameters.
+const NUMBERS: [&str; 3] = ["strip_length_mm", "gauze_mm", "spacing_mm"];
+
+/// Start a run of the form's procedure on patient `p`: the new run's id, or the form
+/// back with an error beside each field at fault.
+pub fn start(
+    s: &AppState,
+    user: &User,
+    p: &Patient,
+    f: &HashMap<String, String>,
+) -> Result<Result<i64, RunForm>, ConsoleError> {
+    let mut form = RunForm {
+        values: f.clone(),
+        errors: HashMap::new(),
+    };
+    let id = f.get("procedure").map_or("", String::as_str);
+    let Some(procedure) = s.catalog.find(id) else {
+        form.errors.insert(
+            "procedure".into(),
+            format!("choose a site: '{id}' is not in the catalog"),
+        );
+        return Ok(Err(form));
+    };
+    let mut procedure = procedure.clone();
+    let mut params = procedure.parameters;
+    match f.get("strips").map(|v| v.trim().parse::<u32>()) {
+        Some(Ok(n)) if n == procedure.parameters.strips => params.strips = n,
+        Some(Ok(n)) => {
+            form.errors.insert(
+                "strips".into(),
+                format!(
+                    "this procedure's tree places {} strips (found {n}); other counts need a tree built for them",
+                    procedure.parameters.strips
+                ),
+            );
+        }
+        _ => {
+            form.errors
+                .insert("strips".into(), "a whole number of strips".into());
+        }
+    }
+    for name in NUMBERS {
+        let v = match f.get(name).map(|v| v.trim().parse::<f64>()) {
+            Some(Ok(v)) if v.is_finite() => v,
+            _ => {
+                form.errors.insert(name.into(), "a number in mm".into());
+                continue;
+            }
+        };
+        let mut one = params;
+        match name {
+            "strip_length_mm" => one.strip_length_mm = v,
+            "gauze_mm" => one.gauze_mm = v,
+            _ => one.spacing_mm = v,
+        }
+        // Each field checked alone, so that every wrong one gets its own message.
+        match one.check() {
+            Err((field, why)) if field == name => {
+                form.errors.insert(name.into(), why);
+            }
+            _ => params = one,
+        }
+    }
+    let unticked: Vec<&str> = [
+        ("check_pad", "the pad in the gripper"),
+        ("check_tape", "the tape on the dispenser"),
+        ("check_patient", "the patient positioned"),
+    ]
+    .into_iter()
+    .filter(|(k, _)| f.get(*k).map(String::as_str) != Some("on"))
+    .map(|(_, what)| what)
+    .collect();
+    if !unticked.is_empty() {
+        form.errors.insert(
+            "checklist".into(),
+            format!("tick every item before Start: {}", unticked.join(", ")),
+        );
+    }
+    if p.skin == Skin::Fragile {
+        params = params.fragile_skin();
+    }
+    if let Err((field, why)) = params.check() {
+        form.errors.entry(field.into()).or_insert(why);
+    }
+    if !form.errors.is_empty() {
+        return Ok(Err(form));
+    }
+    procedure.parameters = params;
+    let json = serde_json::to_string(&params).map_err(crate::Error::from)?;
+    let run_id = s.db.start_run(p.id, user.id, &procedure.id, &json)?;
+    let wanted = s
+        .data
+        .join("recordings")
+        .join(format!("{}-{}-run{run_id}.mcap", p.pseudonym, procedure.id));
+    let recording = create_new_numbered(&wanted)
+        .map_err(|e| ConsoleError::Input(format!("cannot create {}: {e}", wanted.display())))?;
+    let live = runner::start(runner::Start {
+        db: s.db.clone(),
+        run_id,
+        procedure,
+        recording,
+        speed: s.speed,
+    })?;
+    s.hub.insert(run_id, live);
+    s.db.audit(
+        Some(&user.name),
+        "start",
+        &format!("run {run_id}: {id} on patient {}", p.pseudonym),
+    )?;
+    Ok(Ok(run_id))
+}
