@@ -16,3 +16,4 @@ mod fuzz_inputs;
 mod real_hal;
 mod tree_format;
 mod tree_tests;
+mod console;

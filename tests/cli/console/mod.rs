@@ -1,0 +1,7 @@
+//! `redress serve` end to end: a server on a free port with its own data folder, driven
+//! over HTTP (`http.rs`: access, CSRF, bad input, a whole run with its gates and a Stop)
+//! and in headless Chromium (`browser.rs`).
+
+mod browser;
+mod http;
+mod server;

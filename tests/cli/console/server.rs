@@ -1,0 +1,119 @@
+//! A console server for one test: its data folder, a user, the address it listens on;
+//! stopped when dropped.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Child, Command, Stdio};
+
+pub const USER: &str = "ana";
+pub const PASSWORD: &str = "correct-horse-7";
+
+/// A running `redress serve`.
+pub struct Server {
+    pub addr: String,
+    pub data: tempfile::TempDir,
+    child: Child,
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+impl Server {
+    /// A server at `speed`× real time with one clinician.
+    pub fn start(speed: &str) -> Server {
+        let data = tempfile::tempdir().expect("a temp dir");
+        let dir = data.path().to_str().expect("utf-8").to_owned();
+        let mut add = Command::new(env!("CARGO_BIN_EXE_redress"))
+            .args(["users", "add", USER, "--role", "clinician", "--password-stdin", "--data", &dir])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .expect("redress users runs");
+        add.stdin.take().expect("stdin").write_all(format!("{PASSWORD}\n").as_bytes()).expect("writes");
+        assert!(add.wait().expect("ends").success(), "users add succeeds");
+        let mut child = Command::new(env!("CARGO_BIN_EXE_redress"))
+            .args(["serve", "--addr", "127.0.0.1:0", "--speed", speed, "--data", &dir])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("redress serve runs");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
+        let addr = line
+            .split("http://")
+            .nth(1)
+            .and_then(|r| r.split('/').next())
+            .unwrap_or_else(|| panic!("no address in {line:?}"))
+            .to_owned();
+        Server { addr, data, child }
+    }
+}
+
+/// A response: status, headers (lower-case names), body.
+pub struct Response {
+    pub status: u16,
+    pub headers: Vec<(String, String)>,
+    pub body: String,
+}
+
+impl Response {
+    pub fn header(&self, name: &str) -> Option<&str> {
+        self.headers.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+    }
+}
+
+/// One HTTP/1.1 request with `Connection: close` (the server's answers are small).
+pub fn request(addr: &str, method: &str, path: &str, cookie: Option<&str>, form: Option<&str>) -> Response {
+    let mut s = TcpStream::connect(addr).expect("connects");
+    let body = form.unwrap_or("");
+    let mut head = format!("{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n");
+    if let Some(c) = cookie {
+        head.push_str(&format!("Cookie: {c}\r\n"));
+    }
+    if form.is_some() {
+        head.push_str(&format!(
+            "Content-Type: application/x-www-form-urlencoded\r\nContent-Length: {}\r\n",
+            body.len()
+        ));
+    }
+    head.push_str("\r\n");
+    s.write_all(head.as_bytes()).expect("writes");
+    s.write_all(body.as_bytes()).expect("writes");
+    let mut raw = Vec::new();
+    let _ = s.read_to_end(&mut raw);
+    let text = String::from_utf8_lossy(&raw).into_owned();
+    let (head, body) = text.split_once("\r\n\r\n").unwrap_or((&text, ""));
+    let mut lines = head.lines();
+    let status = lines
+        .next()
+        .and_then(|l| l.split(' ').nth(1))
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(0);
+    let headers = lines
+        .filter_map(|l| l.split_once(':'))
+        .map(|(k, v)| (k.trim().to_ascii_lowercase(), v.trim().to_owned()))
+        .collect();
+    Response { status, headers, body: body.to_owned() }
+}
+
+/// Log in: the session cookie ("name=value").
+pub fn login(addr: &str) -> String {
+    let r = request(addr, "POST", "/login", None, Some(&format!("name={USER}&password={PASSWORD}")));
+    assert_eq!(r.status, 303, "{}", r.body);
+    let c = r.header("set-cookie").expect("a cookie");
+    assert!(c.contains("HttpOnly") && c.contains("SameSite=Strict"), "{c}");
+    c.split(';').next().expect("name=value").to_owned()
+}
+
+/// The CSRF token of a page.
+pub fn csrf(page: &str) -> String {
+    page.split("name=\"csrf\" content=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .expect("a csrf token")
+        .to_owned()
+}
