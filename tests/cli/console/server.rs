@@ -28,21 +28,44 @@ impl Server {
         let data = tempfile::tempdir().expect("a temp dir");
         let dir = data.path().to_str().expect("utf-8").to_owned();
         let mut add = Command::new(env!("CARGO_BIN_EXE_redress"))
-            .args(["users", "add", USER, "--role", "clinician", "--password-stdin", "--data", &dir])
+            .args([
+                "users",
+                "add",
+                USER,
+                "--role",
+                "clinician",
+                "--password-stdin",
+                "--data",
+                &dir,
+            ])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .spawn()
             .expect("redress users runs");
-        add.stdin.take().expect("stdin").write_all(format!("{PASSWORD}\n").as_bytes()).expect("writes");
+        add.stdin
+            .take()
+            .expect("stdin")
+            .write_all(format!("{PASSWORD}\n").as_bytes())
+            .expect("writes");
         assert!(add.wait().expect("ends").success(), "users add succeeds");
         let mut child = Command::new(env!("CARGO_BIN_EXE_redress"))
-            .args(["serve", "--addr", "127.0.0.1:0", "--speed", speed, "--data", &dir])
+            .args([
+                "serve",
+                "--addr",
+                "127.0.0.1:0",
+                "--speed",
+                speed,
+                "--data",
+                &dir,
+            ])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
             .expect("redress serve runs");
         let mut line = String::new();
-        BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
+        BufReader::new(child.stdout.take().expect("stdout"))
+            .read_line(&mut line)
+            .expect("a line");
         let addr = line
             .split("http://")
             .nth(1)
@@ -62,12 +85,21 @@ pub struct Response {
 
 impl Response {
     pub fn header(&self, name: &str) -> Option<&str> {
-        self.headers.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+        self.headers
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| v.as_str())
     }
 }
 
 /// One HTTP/1.1 request with `Connection: close` (the server's answers are small).
-pub fn request(addr: &str, method: &str, path: &str, cookie: Option<&str>, form: Option<&str>) -> Response {
+pub fn request(
+    addr: &str,
+    method: &str,
+    path: &str,
+    cookie: Option<&str>,
+    form: Option<&str>,
+) -> Response {
     let mut s = TcpStream::connect(addr).expect("connects");
     let body = form.unwrap_or("");
     let mut head = format!("{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n");
@@ -97,15 +129,28 @@ pub fn request(addr: &str, method: &str, path: &str, cookie: Option<&str>, form:
         .filter_map(|l| l.split_once(':'))
         .map(|(k, v)| (k.trim().to_ascii_lowercase(), v.trim().to_owned()))
         .collect();
-    Response { status, headers, body: body.to_owned() }
+    Response {
+        status,
+        headers,
+        body: body.to_owned(),
+    }
 }
 
 /// Log in: the session cookie ("name=value").
 pub fn login(addr: &str) -> String {
-    let r = request(addr, "POST", "/login", None, Some(&format!("name={USER}&password={PASSWORD}")));
+    let r = request(
+        addr,
+        "POST",
+        "/login",
+        None,
+        Some(&format!("name={USER}&password={PASSWORD}")),
+    );
     assert_eq!(r.status, 303, "{}", r.body);
     let c = r.header("set-cookie").expect("a cookie");
-    assert!(c.contains("HttpOnly") && c.contains("SameSite=Strict"), "{c}");
+    assert!(
+        c.contains("HttpOnly") && c.contains("SameSite=Strict"),
+        "{c}"
+    );
     c.split(';').next().expect("name=value").to_owned()
 }
 

@@ -1,0 +1,319 @@
+//! The console in a real browser: Debian's headless Chromium driven through its
+//! chromedriver (W3C WebDriver). Where either is missing the tests say so loudly and
+//! pass, so `cargo test --workspace` passes on a bare machine; `.ci/run` installs both.
+//! With `REDRESS_SCREENSHOTS=1` each page is saved as a PNG in `screenshots/` beside this
+//! file (the ones kept in the repository).
+
+use std::net::TcpListener;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use fantoccini::{Client, ClientBuilder, Locator};
+
+use super::server::{PASSWORD, Server, USER};
+
+const CHROMIUM: &str = "/usr/bin/chromium";
+const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
+
+/// chromedriver on a free port, and the browser session it drives.
+struct Browser {
+    driver: Child,
+    client: Client,
+    _profile: tempfile::TempDir,
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+    }
+}
+
+/// Whether Chromium and chromedriver are here; if not, say so loudly.
+fn browser_here(test: &str) -> bool {
+    let here = Path::new(CHROMIUM).exists() && Path::new(CHROMEDRIVER).exists();
+    if !here {
+        eprintln!(
+            "\n!!! SKIPPED {test}: no {CHROMIUM} or {CHROMEDRIVER} (apt-get install chromium chromium-driver) !!!\n"
+        );
+    }
+    here
+}
+
+async fn browser() -> Browser {
+    let port = TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .expect("a free port")
+        .port();
+    let driver = Command::new(CHROMEDRIVER)
+        .arg(format!("--port={port}"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("chromedriver starts");
+    let profile = tempfile::tempdir().expect("a profile dir");
+    let args = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--window-size=1200,1000",
+    ]
+    .iter()
+    .map(|a| a.to_string())
+    .chain([format!("--user-data-dir={}", profile.path().display())])
+    .collect::<Vec<_>>();
+    let mut caps = serde_json::Map::new();
+    caps.insert(
+        "goog:chromeOptions".into(),
+        serde_json::json!({ "binary": CHROMIUM, "args": args }),
+    );
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let client = loop {
+        let c = ClientBuilder::new(hyper_util::client::legacy::connect::HttpConnector::new())
+            .capabilities(caps.clone())
+            .connect(&format!("http://127.0.0.1:{port}"))
+            .await;
+        match c {
+            Ok(c) => break c,
+            Err(e) if Instant::now() > deadline => panic!("no browser session: {e}"),
+            Err(_) => tokio::time::sleep(Duration::from_millis(200)).await,
+        }
+    };
+    Browser {
+        driver,
+        client,
+        _profile: profile,
+    }
+}
+
+fn screenshots() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cli/console/screenshots")
+}
+
+/// Save the page as `name.png` when asked to (REDRESS_SCREENSHOTS=1).
+async fn shot(c: &Client, name: &str) {
+    if std::env::var_os("REDRESS_SCREENSHOTS").is_none() {
+        return;
+    }
+    let png = c.screenshot().await.expect("a screenshot");
+    std::fs::create_dir_all(screenshots()).expect("the folder");
+    std::fs::write(screenshots().join(format!("{name}.png")), png).expect("written");
+}
+
+fn runtime() -> tokio::runtime::Runtime {
+    tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .expect("a runtime")
+}
+
+async fn text(c: &Client, css: &str) -> String {
+    c.find(Locator::Css(css))
+        .await
+        .expect(css)
+        .text()
+        .await
+        .unwrap_or_default()
+}
+
+/// Wait until element `css`'s text satisfies `ok` (polling, at most `secs`).
+async fn wait_text(c: &Client, css: &str, secs: u64, ok: impl Fn(&str) -> bool) -> String {
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    loop {
+        if let Ok(e) = c.find(Locator::Css(css)).await
+            && let Ok(t) = e.text().await
+            && ok(&t)
+        {
+            return t;
+        }
+        assert!(Instant::now() < deadline, "{css} never got there");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+}
+
+async fn log_in(c: &Client, s: &Server) {
+    c.goto(&format!("http://{}/login", s.addr))
+        .await
+        .expect("login page");
+    c.find(Locator::Id("name"))
+        .await
+        .expect("name")
+        .send_keys(USER)
+        .await
+        .expect("typed");
+    c.find(Locator::Id("password"))
+        .await
+        .expect("pw")
+        .send_keys(PASSWORD)
+        .await
+        .expect("typed");
+    c.find(Locator::Id("login"))
+        .await
+        .expect("button")
+        .click()
+        .await
+        .expect("clicked");
+    wait_text(c, "h1", 10, |t| t == "Patients").await;
+}
+
+/// Add patient `id` and start the leg on them, ticking the checklist.
+async fn start_leg(c: &Client, id: &str, screens: bool) {
+    c.find(Locator::Id("pseudonym"))
+        .await
+        .expect("field")
+        .send_keys(id)
+        .await
+        .expect("typed");
+    c.find(Locator::Id("add-patient"))
+        .await
+        .expect("button")
+        .click()
+        .await
+        .expect("clicked");
+    wait_text(c, "h1", 10, |t| t.contains(id)).await;
+    c.find(Locator::Css("#body .site[data-site=leg] circle"))
+        .await
+        .expect("the leg on the body")
+        .click()
+        .await
+        .expect("clicked");
+    if screens {
+        shot(c, "3-patient-and-new-run").await;
+    }
+    for b in ["check_pad", "check_tape", "check_patient"] {
+        c.find(Locator::Id(b))
+            .await
+            .expect(b)
+            .click()
+            .await
+            .expect("ticked");
+    }
+    c.find(Locator::Id("start"))
+        .await
+        .expect("start")
+        .click()
+        .await
+        .expect("clicked");
+    wait_text(c, "#state", 20, |t| t == "running" || t == "waiting").await;
+}
+
+/// Approve the gate whose question contains `about`.
+async fn approve(c: &Client, about: &str) {
+    wait_text(c, "#question-text", 120, |t| t.contains(about)).await;
+    c.find(Locator::Id("approve"))
+        .await
+        .expect("approve")
+        .click()
+        .await
+        .expect("clicked");
+    wait_text(c, "#state", 30, |t| t == "running").await;
+}
+
+#[test]
+fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
+    if !browser_here("browser_whole_flow") {
+        return;
+    }
+    let s = Server::start("100");
+    let started = Instant::now();
+    runtime().block_on(async {
+        let b = browser().await;
+        let c = &b.client;
+        c.goto(&format!("http://{}/login", s.addr))
+            .await
+            .expect("login");
+        shot(c, "1-login").await;
+        log_in(c, &s).await;
+        shot(c, "2-patients").await;
+        start_leg(c, "P-100", true).await;
+        wait_text(c, "#question-text", 120, |t| t.contains("Peel")).await;
+        shot(c, "4-live-at-a-gate").await;
+        approve(c, "Peel").await;
+        approve(c, "strips").await;
+        shot(c, "5-live-running").await;
+        let outcome = wait_text(c, "#outcome", 300, |t| !t.is_empty()).await;
+        assert!(outcome.contains("completed"), "{outcome}");
+        c.find(Locator::Id("report-link"))
+            .await
+            .expect("link")
+            .click()
+            .await
+            .expect("clicked");
+        let headline = wait_text(c, "#headline", 10, |t| !t.is_empty()).await;
+        assert!(headline.contains("completed"), "{headline}");
+        assert!(text(c, "table").await.contains("Highest force on the skin"));
+        shot(c, "6-report").await;
+    });
+    println!(
+        "browser whole flow: {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+}
+
+#[test]
+fn browser_stop_mid_motion_runs_the_safe_abort_and_keeps_the_record() {
+    if !browser_here("browser_stop_mid_motion") {
+        return;
+    }
+    let s = Server::start("100");
+    let started = Instant::now();
+    runtime().block_on(async {
+        let b = browser().await;
+        let c = &b.client;
+        log_in(c, &s).await;
+        start_leg(c, "P-200", false).await;
+        approve(c, "Peel").await;
+        // The peel is under way: not at a gate.
+        wait_text(c, "#activity", 60, |t| t.contains("Peeling")).await;
+        c.find(Locator::Id("stop"))
+            .await
+            .expect("stop")
+            .click()
+            .await
+            .expect("clicked");
+        let outcome = wait_text(c, "#outcome", 60, |t| !t.is_empty()).await;
+        assert!(outcome.contains("Stopped by the operator"), "{outcome}");
+        shot(c, "7-live-stopped").await;
+        c.find(Locator::Id("report-link"))
+            .await
+            .expect("link")
+            .click()
+            .await
+            .expect("clicked");
+        let left = wait_text(c, "#left-in", 10, |t| !t.is_empty()).await;
+        assert!(
+            left.contains("backed off") || left.contains("holding"),
+            "{left}"
+        );
+        shot(c, "8-report-after-stop").await;
+    });
+    let recordings = std::fs::read_dir(s.data.path().join("recordings")).expect("recordings");
+    assert_eq!(recordings.count(), 1, "the stopped run is recorded");
+    println!("browser stop: {:.1} s", started.elapsed().as_secs_f64());
+}
+
+#[test]
+fn browser_pages_refuse_access_without_a_login() {
+    if !browser_here("browser_refuses_without_login") {
+        return;
+    }
+    let s = Server::start("100");
+    runtime().block_on(async {
+        let b = browser().await;
+        let c = &b.client;
+        for page in ["/patients", "/patients/1", "/runs/1/report"] {
+            c.goto(&format!("http://{}{page}", s.addr))
+                .await
+                .expect("goes");
+            let url = c.current_url().await.expect("a url");
+            assert_eq!(url.path(), "/login", "{page} sent to the login");
+            assert_eq!(text(c, "h1").await, "Log in");
+        }
+    });
+}
