@@ -29,8 +29,8 @@ pub use manifest::{
     BLACKBOARD_FAILURE, FailureSpec, NodeKind, NodeManifest, PLAIN_FAILURE, PORT_FAILURE,
     PortDirection, PortSpec,
 };
-pub use operator::{Answer, AutoApprove, Operator, Question, Ticket};
 pub use observer::{ConsoleObserver, Observer, OwnedTransition, Transition, TransitionLog};
+pub use operator::{Answer, AutoApprove, Operator, Question, Ticket};
 pub use ports::{BuildError, InOut, Input, Output, PortBindings, Range, Renamed, unit_name};
 pub use registry::{Registry, RegistryError};
 pub use status::{Failure, NodeResult, NodeStatus, Status};

@@ -40,9 +40,10 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         catalog: args.catalog.clone(),
         speed: args.speed,
     };
-    let mut out = std::io::stdout();
+    let out = &mut *io.out;
     let listening = |addr: SocketAddr| {
-        // Printed for people and for tests that start the server on port 0.
+        // Printed for people, and for tests that start the server on port 0; a closed
+        // standard output does not stop the server.
         let _ = writeln!(
             out,
             "console: http://{addr}/ (data in {})",
@@ -50,7 +51,6 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         );
         let _ = out.flush();
     };
-    let _ = &io;
     serve(&config, listening).map_err(|e| CliError::Usage(e.to_string()))?;
     Ok(Exit::Success)
 }

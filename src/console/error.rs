@@ -72,7 +72,23 @@ impl From<ConsoleError> for HttpError {
 
 impl IntoResponse for HttpError {
     fn into_response(self) -> Response {
-        let body = crate::console::pages::layout::error_page(self.status, &self.message);
-        (self.status, Html(body)).into_response()
+        (self.status, Html(error_page(self.status, &self.message))).into_response()
     }
+}
+
+/// The page of a failed request: its status and what went wrong (standalone: it needs
+/// no session).
+fn error_page(status: StatusCode, message: &str) -> String {
+    let title = format!(
+        "{} {}",
+        status.as_u16(),
+        status.canonical_reason().unwrap_or("")
+    );
+    let message = message
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;");
+    format!(
+        r#"<!doctype html><html lang="en"><head><meta charset="utf-8"><title>{title} — redress</title><link rel="stylesheet" href="/assets/console.css"></head><body><header><a href="/patients" class="brand">redress console</a></header><main><h1>{title}</h1><p class="error" id="error">{message}</p><p><a href="/patients">Back</a></p></main></body></html>"#
+    )
 }

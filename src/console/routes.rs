@@ -14,13 +14,14 @@ use axum::routing::{get, post};
 use bt_core::Answer;
 use futures_util::stream::Stream;
 
+use crate::console::assets::get as asset_named;
 use crate::console::auth::{self, LoggedIn};
 use crate::console::db::Skin;
 use crate::console::error::HttpError;
 use crate::console::pages::{layout::page, live, login, patients, report};
 use crate::console::plain_report::PlainReport;
+use crate::console::start_run::start as start_a_run;
 use crate::console::state::AppState;
-use crate::console::{assets, start_run};
 
 /// Largest request body accepted (forms are small): larger ones get 413.
 const BODY_LIMIT: usize = 16 * 1024;
@@ -59,7 +60,7 @@ fn csrf(user: &LoggedIn, f: &Fields) -> Result<(), HttpError> {
 }
 
 async fn asset(Path(name): Path<String>) -> Response {
-    match assets::get(&name) {
+    match asset_named(&name) {
         Some((mime, body)) => {
             ([(CONTENT_TYPE, mime), (CACHE_CONTROL, "no-cache")], body).into_response()
         }
@@ -78,7 +79,7 @@ async fn login_post(
     let name = field(&f, "name")?;
     let password = field(&f, "password")?;
     let found = s.db.password_of(name)?;
-    let Some((id, hash)) = found.filter(|(_, h)| auth::verify_password(password, h)) else {
+    let Some((id, _)) = found.filter(|(_, h)| auth::verify_password(password, h)) else {
         s.db.audit(Some(name), "login.failed", "")?;
         return Ok((
             axum::http::StatusCode::UNAUTHORIZED,
@@ -86,7 +87,6 @@ async fn login_post(
         )
             .into_response());
     };
-    let _ = hash;
     let token = auth::token();
     s.db.open_session(id, &token, &auth::token())?;
     s.db.audit(Some(name), "login", "")?;
@@ -233,7 +233,7 @@ async fn run_start(
     let p =
         s.db.patient(id)?
             .ok_or_else(|| HttpError::not_found(format!("patient {id}")))?;
-    match start_run::start(&s, &user.0, &p, &f)? {
+    match start_a_run(&s, &user.0, &p, &f)? {
         Ok(run) => Ok(Redirect::to(&format!("/runs/{run}")).into_response()),
         Err(form) => {
             let runs = s.db.runs_of(id)?;

@@ -161,7 +161,10 @@ impl Run {
                 };
                 (outcome, stopped)
             }
-            None => (tick_loop::run_with(tree, world, &settings, &mut on_tick), None),
+            None => (
+                tick_loop::run_with(tree, world, &settings, &mut on_tick),
+                None,
+            ),
         };
         // The strips as they lie at the end, failed run or not (the simulator's truth).
         let strips = world

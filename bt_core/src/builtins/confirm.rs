@@ -171,7 +171,10 @@ mod tests {
         assert_eq!(asked.len(), 1, "asked once, polled after");
         assert_eq!(asked[0].message, "Peel?");
         assert_eq!(asked[0].timeout, Duration::from_secs(2));
-        assert_eq!(logs.0.lock().expect("lock").as_slice(), ["approved by ana: Peel?"]);
+        assert_eq!(
+            logs.0.lock().expect("lock").as_slice(),
+            ["approved by ana: Peel?"]
+        );
     }
 
     #[test]
@@ -185,7 +188,11 @@ mod tests {
         assert_eq!(t.tick(&mut ()), Status::Failure);
         let f = t.failure().expect("a failure");
         assert_eq!(f.reason.code, "refused");
-        assert!(f.reason.message.contains("patient moved"), "{}", f.reason.message);
+        assert!(
+            f.reason.message.contains("patient moved"),
+            "{}",
+            f.reason.message
+        );
 
         let op = Arc::new(Scripted::default());
         let (mut t, clock, _) = tree(op.clone());

@@ -2,7 +2,7 @@
 
 use rusqlite::params;
 
-use super::{Db, now_s, sql};
+use super::connection::{Db, now_s, sql};
 use crate::console::error::ConsoleError;
 
 /// One audited action.

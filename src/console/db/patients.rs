@@ -2,7 +2,7 @@
 
 use rusqlite::{OptionalExtension, params};
 
-use super::{Db, now_s, sql};
+use super::connection::{Db, now_s, sql};
 use crate::console::error::ConsoleError;
 
 /// The skin preset: fragile skin lowers every force limit to the operator ceiling of

@@ -3,7 +3,7 @@
 
 use rusqlite::{OptionalExtension, params};
 
-use super::{Db, now_s, sql};
+use super::connection::{Db, now_s, sql};
 use crate::console::error::ConsoleError;
 
 /// A run as the history lists it.

@@ -2,7 +2,7 @@
 
 use rusqlite::{OptionalExtension, params};
 
-use super::{Db, now_s, sql};
+use super::connection::{Db, now_s, sql};
 use crate::console::error::ConsoleError;
 
 /// What a user may do.

@@ -1,7 +1,5 @@
 //! The frame every page shares, and HTML escaping.
 
-use axum::http::StatusCode;
-
 use crate::console::db::User;
 
 /// Escape text for HTML.
@@ -37,21 +35,5 @@ pub fn page(title: &str, user: Option<&User>, body: &str) -> String {
     format!(
         r#"<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="csrf" content="{csrf}"><title>{t} — redress</title><link rel="stylesheet" href="/assets/console.css"></head><body><header><a href="/patients" class="brand">redress console</a>{who}</header><main><h1>{t}</h1>{body}</main></body></html>"#,
         t = esc(title)
-    )
-}
-
-/// The page of a failed request: its status and what went wrong.
-pub fn error_page(status: StatusCode, message: &str) -> String {
-    page(
-        &format!(
-            "{} {}",
-            status.as_u16(),
-            status.canonical_reason().unwrap_or("")
-        ),
-        None,
-        &format!(
-            r#"<p class="error" id="error">{}</p><p><a href="/patients">Back</a></p>"#,
-            esc(message)
-        ),
     )
 }

@@ -103,7 +103,11 @@ impl Operator for TerminalOperator {
             }
             Some(l) => Answer::Refused {
                 by: self.who.clone(),
-                reason: if l.is_empty() { "no".into() } else { l.to_owned() },
+                reason: if l.is_empty() {
+                    "no".into()
+                } else {
+                    l.to_owned()
+                },
             },
             None => Answer::Refused {
                 by: self.who.clone(),
