@@ -1,6 +1,5 @@
 //! `redress serve`: the clinician's console, a local web app.
 
-use std::io::Write;
 use std::net::SocketAddr;
 use std::path::PathBuf;
 
