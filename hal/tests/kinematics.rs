@@ -554,3 +554,18 @@ fn a_first_waypoint_at_time_zero_elsewhere_is_not_later() {
     .unwrap_err();
     assert_eq!((err.index, err.reason), (0, UnreachableReason::NotLater));
 }
+
+#[test]
+fn limit_clearance_is_the_distance_to_the_nearest_limit() {
+    let chain = panda();
+    // In the ready pose (q4 = −3π/4) the nearest limit is joint 4's lower one, −3.0718 rad.
+    let q = ready();
+    assert!((chain.limit_clearance(&q) - (3.0718 - 3.0 * FRAC_PI_4)).abs() < 1e-9);
+    // Joint 7 a hair inside its lower limit is what is closest.
+    let mut near = q;
+    near[6] = chain.joints()[6].lower + 0.01;
+    assert!((chain.limit_clearance(&near) - 0.01).abs() < 1e-12);
+    // Outside a limit the clearance is negative.
+    near[6] = chain.joints()[6].lower - 0.05;
+    assert!((chain.limit_clearance(&near) + 0.05).abs() < 1e-12);
+}

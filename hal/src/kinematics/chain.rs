@@ -153,6 +153,15 @@ impl Chain {
         JointVector::from_fn(|i, _| q[i].clamp(self.joints[i].lower, self.joints[i].upper))
     }
 
+    /// How far `q` is from the nearest joint position limit, rad (negative outside).
+    pub fn limit_clearance(&self, q: &JointVector) -> f64 {
+        self.joints
+            .iter()
+            .zip(q.iter())
+            .map(|(j, q)| (q - j.lower).min(j.upper - q))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// Pose of the tool centre point in the base frame.
     pub fn fk(&self, q: &JointVector) -> Pose {
         self.frames(q).tool

@@ -30,6 +30,7 @@ use nalgebra::{Rotation3, UnitQuaternion};
 use crate::Robot;
 use crate::checks::{FORCE, MM_PER_M, metres, point};
 use crate::fail;
+use crate::motion::lean::{LEAN, leaned};
 use crate::motion::straight::{hold_on_halt, progress, straight, transit};
 use crate::perception::backproject::depth_at;
 use crate::perception::end_line::end_line;
@@ -102,22 +103,6 @@ fn list(v: Vec3) -> Arc<[f64]> {
 
 fn move_hand(cx: &mut Ctx<'_, Robot>, to: Pose) -> Result<(), Failure> {
     straight(cx, ArmId::Hand, to, SPEED, "alignment move")
-}
-
-/// How far the tool leans towards the arm's base when no upright pose over the landing
-/// point can be reached, rad.
-const LEAN: f64 = 6.0 * PI / 180.0;
-
-/// `pose` turned about `pivot` so that the tool's z axis (along −`normal`) leans by
-/// `angle` with its far end towards `towards` (the wrist comes nearer the arm's base).
-fn leaned(pose: &Pose, pivot: &Vec3, normal: &Vec3, towards: &Vec3, angle: f64) -> Pose {
-    let across = towards - normal * towards.dot(normal);
-    let Some(axis) = normal.cross(&across).try_normalize(1e-9) else {
-        return *pose;
-    };
-    let r = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), angle);
-    let at = pivot + r * (pose.translation.vector - pivot);
-    Pose::from_parts(at.into(), r * pose.rotation)
 }
 
 /// The tool poses with the pad at `pad_point` (plus `lift` along `normal`), z into the

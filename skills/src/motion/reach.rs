@@ -37,12 +37,36 @@ pub(crate) fn fit(
     paths: &[(ArmId, &[Waypoint])],
     what: &str,
 ) -> Result<Vec<Vec<Waypoint>>, Failure> {
+    fit_with_room(cx, paths, what).map(|f| f.paths)
+}
+
+/// Paths [`fit`] made followable, and the room their joints keep from the limits.
+pub(crate) struct Fitted {
+    /// The paths, retimed where the joints need it.
+    pub paths: Vec<Vec<Waypoint>>,
+    /// The closest any joint comes to a position limit along them, rad (infinite when no
+    /// arm exposes kinematics).
+    pub room: f64,
+}
+
+/// [`fit`], also telling how close the joints come to their limits: of two ways to do
+/// one motion, the one with more room is the one the arm's controller follows surely.
+pub(crate) fn fit_with_room(
+    cx: &mut Ctx<'_, Robot>,
+    paths: &[(ArmId, &[Waypoint])],
+    what: &str,
+) -> Result<Fitted, Failure> {
     let mut needs = Vec::with_capacity(paths.len());
     let mut chains = Vec::with_capacity(paths.len());
+    let mut room = f64::INFINITY;
     for (id, path) in paths {
         let need = match joint_path(cx.world, *id, path) {
             Some((chain, q0, Ok(qs))) => {
                 let need = segment_needs(&chain, &q0, &qs, HEADROOM);
+                room = qs
+                    .iter()
+                    .map(|q| chain.limit_clearance(q))
+                    .fold(room, f64::min);
                 chains.push(Some(chain));
                 need
             }
@@ -99,7 +123,7 @@ pub(crate) fn fit(
             after.as_secs_f64()
         ));
     }
-    Ok(out)
+    Ok(Fitted { paths: out, room })
 }
 
 /// The `unreachable` failure of a path `len` waypoints long.

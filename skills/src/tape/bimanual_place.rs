@@ -6,7 +6,10 @@
 //!    by the strategy's residual along the tension direction, and into tool poses (the
 //!    pads hold the tape, `Arm::pad` in front of the tool point).
 //! 3. Check both whole paths (approach, descent, placement) for reachability, then follow
-//!    them with the strategy's control mode.
+//!    them with the strategy's control mode. Upright tools turning the shorter way round
+//!    come first; a way that is out of reach, or brings a joint within 0.2 rad of its
+//!    limit, gives way to the other turn, then to both tools leaning 6° towards their
+//!    arms' bases (pivoting on the pads, so the strip's path stays as planned).
 //! 4. Let go (gripper open, hand open), back both tools off along the skin normal, and
 //!    read the strip's report from the tape inspection.
 
@@ -26,8 +29,9 @@ use super::strategy::{DEFAULT_BASELINE_FORCE, DEFAULT_RESIDUAL, NAMES, Strategy}
 use crate::Robot;
 use crate::checks::{FORCE, FORCE_LIMIT, MM_PER_M, arm_name, direction, metres, point};
 use crate::fail;
+use crate::motion::lean::{LEAN, leaned};
 use crate::motion::path::{Turn, approach_turning, retreat};
-use crate::motion::reach::fit;
+use crate::motion::reach::{Fitted, fit_with_room};
 use crate::placement::{Execution, PlanParams, Side, gripper_paths, plan};
 
 /// Node type name in tree files.
@@ -40,6 +44,11 @@ const BACK_OFF: f64 = 0.03;
 /// Time to open thumb and index past half travel: the RH56 sweeps its full range in
 /// ≈ 0.8 s, so 0.4 s opens any pinch.
 const RELEASE: Duration = Duration::from_millis(400);
+/// Room from the joint limits below which a placement path tries the other way round,
+/// rad: the arm controller's own limit avoidance acts within about this much of a limit
+/// (the simulated arm's weighting band, `sim_hal` device/arm.rs), where it slows the
+/// joint and the held strip falls behind the other arm's.
+const ROOM: f64 = 0.2;
 /// Which arm holds which end of the strip.
 const ARMS: [(ArmId, Side); 2] = [(ArmId::Hand, Side::Start), (ArmId::Gripper, Side::End)];
 
@@ -160,6 +169,7 @@ impl BimanualPlace {
         let offset = strategy.path_offset();
         let mut from = Vec::new();
         let mut work = Vec::new();
+        let mut work_leaning = Vec::new();
         for (id, side) in ARMS {
             let (grips, tension) = match side {
                 Side::Start => (&paths.start, &plan.start_tension),
@@ -170,30 +180,41 @@ impl BimanualPlace {
                 Translation3::new(0.0, 0.0, -arm.pad()),
                 nalgebra::UnitQuaternion::identity(),
             );
+            let base = arm.base().translation.vector;
             from.push(arm.state().tool);
+            let held: Vec<Waypoint> = grips
+                .iter()
+                .zip(tension)
+                .map(|(w, t)| Waypoint {
+                    time: w.time,
+                    pose: shifted(&w.pose, t * offset),
+                })
+                .collect();
+            // Leaning pivots on the pads, where the tape is held, so the strip's path
+            // stays as planned.
+            let lean = |g: &Pose| {
+                let at = g.translation.vector;
+                leaned(g, &at, &normal, &(base - at), LEAN)
+            };
+            let tool = |pose: Pose| pose * back;
             work.push(
-                grips
-                    .iter()
-                    .zip(tension)
-                    .map(|(w, t)| Waypoint {
+                held.iter()
+                    .map(|w| Waypoint {
                         time: w.time,
-                        pose: shifted(&w.pose, t * offset) * back,
+                        pose: tool(w.pose),
+                    })
+                    .collect::<Vec<_>>(),
+            );
+            work_leaning.push(
+                held.iter()
+                    .map(|w| Waypoint {
+                        time: w.time,
+                        pose: tool(lean(&w.pose)),
                     })
                     .collect::<Vec<_>>(),
             );
         }
-        let full = match Self::fit_approach(cx, &from, &work, &normal, Turn::Shortest) {
-            Err(e) if e.code == "unreachable" => {
-                // A wrist at its limit one way round may turn the other way.
-                let other =
-                    Self::fit_approach(cx, &from, &work, &normal, Turn::OtherWay).map_err(|_| e)?;
-                cx.log(
-                    "the held strip turns the other way round: the shorter turn is out of reach",
-                );
-                other
-            }
-            other => other?,
-        };
+        let full = Self::choose_path(cx, &from, [&work, &work_leaning], &normal)?;
         let mode = strategy.mode(&normal);
         for ((id, _), path) in ARMS.iter().zip(full) {
             let trajectory = CartesianTrajectory::new(path)
@@ -218,6 +239,67 @@ impl BimanualPlace {
         })
     }
 
+    /// Both arms' approach-then-work paths: upright and turning the shorter way round,
+    /// unless that is out of reach or keeps a joint closer than [`ROOM`] to its limit.
+    /// Then the other way round, then both tools leaning towards their bases (`work[1]`),
+    /// each way round: the first that keeps [`ROOM`], else the one that keeps most.
+    fn choose_path(
+        cx: &mut Ctx<'_, Robot>,
+        from: &[Pose],
+        work: [&[Vec<Waypoint>]; 2],
+        normal: &Vec3,
+    ) -> Result<Vec<Vec<Waypoint>>, Failure> {
+        const WAYS: [(Turn, usize, &str); 4] = [
+            (Turn::Shortest, 0, ""),
+            (Turn::OtherWay, 0, "turning the other way round"),
+            (
+                Turn::Shortest,
+                1,
+                "with both tools leaning towards their arms' bases",
+            ),
+            (Turn::OtherWay, 1, "turning the other way round and leaning"),
+        ];
+        let mut best: Option<(Fitted, &str)> = None;
+        let mut refused: Option<Failure> = None;
+        // What kept the first way from being taken, for the log.
+        let mut first = None;
+        for (turn, lean, how) in WAYS {
+            let fitted = Self::fit_approach(cx, from, work[lean], normal, turn);
+            if first.is_none() {
+                first = Some(match &fitted {
+                    Ok(f) => format!("brings a joint {:.2} rad from its limit", f.room),
+                    Err(e) => format!("is refused: {}", e.message),
+                });
+            }
+            match fitted {
+                Ok(f) => {
+                    let enough = f.room >= ROOM;
+                    if best.as_ref().is_none_or(|(b, _)| f.room > b.room) {
+                        best = Some((f, how));
+                    }
+                    if enough {
+                        break;
+                    }
+                }
+                Err(e) if e.code == "unreachable" => {
+                    refused.get_or_insert(e);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        let Some((chosen, how)) = best else {
+            return Err(refused.unwrap_or_else(|| Failure::new("unreachable", "no path")));
+        };
+        if let (false, Some(first)) = (how.is_empty(), first) {
+            cx.log(&format!(
+                "the held strip is placed {how} ({:.2} rad from the joint limits): the upright, \
+                 shorter turn {first}",
+                chosen.room,
+            ));
+        }
+        Ok(chosen.paths)
+    }
+
     /// Both arms' approach-then-work paths, turning as `turn` says, checked and retimed.
     fn fit_approach(
         cx: &mut Ctx<'_, Robot>,
@@ -225,14 +307,14 @@ impl BimanualPlace {
         work: &[Vec<Waypoint>],
         normal: &Vec3,
         turn: Turn,
-    ) -> Result<Vec<Vec<Waypoint>>, Failure> {
+    ) -> Result<Fitted, Failure> {
         let full = approach_turning(from, work, normal, CLEARANCE, turn)?;
         let arms: Vec<(ArmId, &[Waypoint])> = ARMS
             .iter()
             .zip(&full)
             .map(|((id, _), p)| (*id, p.as_slice()))
             .collect();
-        fit(cx, &arms, "placement path")
+        fit_with_room(cx, &arms, "placement path")
     }
 
     /// Both arms' progress: `Some(true)` when both are done, a failure if either stopped.

@@ -127,8 +127,10 @@ pub fn stress_trial(
     keep: Keep<'_>,
 ) -> Result<StressOutcome, String> {
     let world = trial_world(p, spec)?;
-    let text = ron::ser::to_string_pretty(&world, ron::ser::PrettyConfig::default())
-        .map_err(|e| e.to_string())?;
+    // Named `Scenario(..)`, as a scenario file is written, so that `redress validate`
+    // knows it for one.
+    let pretty = ron::ser::PrettyConfig::default().struct_names(true);
+    let text = ron::ser::to_string_pretty(&world, pretty).map_err(|e| e.to_string())?;
     let path = keep.recordings.map(|d| trial_file(d, spec, &p.id, "mcap"));
     let settings = Settings {
         max_time: MAX_TIME,
