@@ -50,9 +50,9 @@ impl TrainSettings {
     pub fn standard(chunk: usize) -> Self {
         TrainSettings {
             config: ActConfig::standard(chunk),
-            epochs: 20,
-            batch: 64,
-            lr: 1e-3,
+            epochs: 10,
+            batch: 128,
+            lr: 2e-3,
             weight_decay: 1e-4,
             seed: 0,
         }

@@ -35,8 +35,8 @@ use hal::{ArmCommand, ArmId, CameraId, CartesianTrajectory, Motion, Pose, StopRe
 
 use super::ensemble::TipEnsemble;
 use super::scratch::{
-    ChunkModel, DemoSink, DemoStep, Expert, ExpertParams, MotionPlan, MpParams, Observation,
-    Policy, PolicyKind, expert::EXPERT_STIFFNESS,
+    ActPolicy, ChunkModel, DemoSink, DemoStep, Expert, ExpertParams, ModelKind, MotionPlan,
+    MpParams, Observation, Policy, PolicyKind, expert::EXPERT_STIFFNESS,
 };
 use crate::Robot;
 use crate::checks::{FORCE_LIMIT, point};
@@ -145,9 +145,50 @@ bt_core::leaf_ports! {
     }
 }
 
+/// A learned policy's model, loaded when the tree is built.
+#[derive(Clone, Debug)]
+enum Model {
+    Ridge(Arc<ChunkModel>),
+    Act(Arc<ActPolicy>),
+}
+
+impl Model {
+    fn load(kind: ModelKind, path: &std::path::Path) -> Result<Self, String> {
+        match kind {
+            ModelKind::Ridge => ChunkModel::load(path)
+                .map(|m| Model::Ridge(Arc::new(m)))
+                .map_err(|e| e.to_string()),
+            ModelKind::Act => ActPolicy::load(path)
+                .map(|m| Model::Act(Arc::new(m)))
+                .map_err(|e| e.to_string()),
+        }
+    }
+
+    fn chunk(&self) -> usize {
+        match self {
+            Model::Ridge(m) => m.chunk(),
+            Model::Act(m) => m.chunk(),
+        }
+    }
+
+    fn period_s(&self) -> f64 {
+        match self {
+            Model::Ridge(m) => m.period_s(),
+            Model::Act(m) => m.period_s(),
+        }
+    }
+
+    fn policy(&self) -> Policy {
+        match self {
+            Model::Ridge(m) => Policy::Ridge(m.clone()),
+            Model::Act(m) => Policy::Act(m.clone()),
+        }
+    }
+}
+
 struct ScratchTapeEdge {
     kind: PolicyKind,
-    model: Option<Arc<ChunkModel>>,
+    model: Option<Model>,
     sink: Option<DemoSink>,
     ports: Ports,
     run: Option<Attempt>,
@@ -207,7 +248,7 @@ impl ScratchTapeEdge {
         );
         let policy = match (self.kind, &self.model) {
             (PolicyKind::Mp, _) => Policy::Mp(None),
-            (k, Some(m)) if k.learned() => Policy::Learned(m.clone()),
+            (k, Some(m)) if k.learned() => m.policy(),
             (k, _) => {
                 let feedback = k.expert().unwrap_or(true);
                 let params = if operator < 0 {
@@ -283,7 +324,7 @@ impl ScratchTapeEdge {
             .coords;
         let cam = cx.world.camera(CameraId::Wrist).map_err(fail::hal)?;
         // Only a learned policy and a recording look at the masks; a frame costs a render.
-        let wanted = matches!(run.policy, Policy::Learned(_)) || self.sink.is_some();
+        let wanted = run.policy.sees_masks() || self.sink.is_some();
         let width = cam.intrinsics().width;
         let (tape, fingertip) = match wanted.then(|| cam.frame(width)).flatten() {
             Some(f) => (f.tape, f.fingertip),
@@ -401,7 +442,10 @@ impl ScratchTapeEdge {
             Self::command(cx, run, up, LIFT_TIME)?;
             return Ok(Status::Running);
         }
-        let chunk = run.policy.act(&obs, run.chunk, run.period.as_secs_f64());
+        let chunk = run
+            .policy
+            .act(&obs, run.chunk, run.period.as_secs_f64())
+            .map_err(|e| Failure::new("policy", e))?;
         run.ensemble
             .push(&chunk)
             .map_err(|e| Failure::new("policy", e.to_string()))?;
@@ -458,19 +502,19 @@ fn build(p: &PortBindings<'_>, sink: Option<DemoSink>) -> Result<ScratchTapeEdge
         .ok_or_else(|| BuildError::port("policy", "port 'policy' is required"))?;
     let kind = PolicyKind::parse(&name)
         .map_err(|w| BuildError::port("policy", format!("port 'policy': {w}")))?;
-    let model = match p.literal::<PathBuf>("model")? {
-        Some(path) if kind.learned() => {
-            let m = ChunkModel::load(&path)
+    let model = match (p.literal::<PathBuf>("model")?, kind.model()) {
+        (Some(path), Some(model_kind)) => {
+            let m = Model::load(model_kind, &path)
                 .map_err(|e| BuildError::port("model", format!("port 'model': {e}")))?;
-            Some(Arc::new(m))
+            Some(m)
         }
-        Some(_) => {
+        (Some(_), None) => {
             return Err(BuildError::port(
                 "model",
                 format!("port 'model': policy {} does not use a model", kind.name()),
             ));
         }
-        None if kind.learned() => {
+        (None, Some(_)) => {
             return Err(BuildError::port(
                 "model",
                 format!(
@@ -480,7 +524,7 @@ fn build(p: &PortBindings<'_>, sink: Option<DemoSink>) -> Result<ScratchTapeEdge
                 ),
             ));
         }
-        None => None,
+        (None, None) => None,
     };
     if let (Some(m), Ok(Some(period))) = (&model, p.literal::<Duration>("period")) {
         let trained = Duration::from_secs_f64(m.period_s());
@@ -507,8 +551,9 @@ pub fn manifest() -> NodeManifest {
         "Scratches a tape's end loose with the hand's nail (tape initial detachment), \
          starting from AlignFingertip's touch. `policy`: `mp` (the paper's baseline: the \
          mask's centre line, back-projected, tracked under position control), `expert_ff` \
-         / `expert_nf` (scripted operators with and without force feedback), `ff_il` / \
-         `nf_il` (learned from their demonstrations; `model` names the safetensors file). \
+         / `expert_nf` (scripted operators with and without force feedback), `ff_act` / \
+         `nf_act` (ACT trained on their demonstrations) and `ff_ridge` / `nf_ridge` (a \
+         ridge-regression baseline fitted to them); `model` names the safetensors file. \
          Action chunks are executed with temporal ensembling; the force stays under \
          `force_limit` (the node backs off at 80 %, the safety envelope stops at 100 %). \
          Writes the effective removal length and the peak and mean force; fails with \
@@ -522,7 +567,10 @@ pub fn manifest() -> NodeManifest {
         "no_tape",
         "the `mp` policy sees no tape: no camera frame, or no centre line to track",
     )
-    .failure("policy", "the policy gave an action that is not finite")
+    .failure(
+        "policy",
+        "the policy gave an action that is not finite, or its model failed to run",
+    )
     .failures([fail::SAFETY, fail::UNREACHABLE, fail::STOPPED, fail::HAL])
     .asynchronous()
     .ports(Ports::specs())

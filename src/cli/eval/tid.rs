@@ -46,10 +46,14 @@ impl From<ScenarioArg> for TidScenario {
 enum MethodArg {
     /// The motion-planning baseline.
     Mp,
-    /// Learned from demonstrations without force feedback.
-    NfIl,
-    /// Learned from force-feedback demonstrations.
-    FfIl,
+    /// Ridge-regression baseline fitted to demonstrations without force feedback.
+    NfRidge,
+    /// Ridge-regression baseline fitted to force-feedback demonstrations.
+    FfRidge,
+    /// ACT trained on demonstrations without force feedback.
+    NfAct,
+    /// ACT trained on force-feedback demonstrations.
+    FfAct,
     /// The scripted expert without force feedback.
     ExpertNf,
     /// The scripted expert with force feedback.
@@ -60,8 +64,10 @@ impl From<MethodArg> for PolicyKind {
     fn from(m: MethodArg) -> Self {
         match m {
             MethodArg::Mp => PolicyKind::Mp,
-            MethodArg::NfIl => PolicyKind::NfIl,
-            MethodArg::FfIl => PolicyKind::FfIl,
+            MethodArg::NfRidge => PolicyKind::NfRidge,
+            MethodArg::FfRidge => PolicyKind::FfRidge,
+            MethodArg::NfAct => PolicyKind::NfAct,
+            MethodArg::FfAct => PolicyKind::FfAct,
             MethodArg::ExpertNf => PolicyKind::ExpertNf,
             MethodArg::ExpertFf => PolicyKind::ExpertFf,
         }
@@ -77,7 +83,7 @@ pub(super) struct TidArgs {
     scenarios: Vec<ScenarioArg>,
     /// Policies, comma-separated: the table's rows.
     #[arg(long, value_enum, value_delimiter = ',', value_name = "METHOD,..",
-          default_values_t = [MethodArg::Mp, MethodArg::NfIl, MethodArg::FfIl])]
+          default_values_t = [MethodArg::Mp, MethodArg::NfRidge, MethodArg::FfRidge, MethodArg::NfAct, MethodArg::FfAct])]
     methods: Vec<MethodArg>,
     /// Trials per (scenario, method) cell.
     #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]

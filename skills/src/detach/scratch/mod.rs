@@ -13,8 +13,13 @@
 //! - [`Expert`] (`expert_ff`, `expert_nf`): a scripted operator standing in for the
 //!   paper's teleoperation, with force feedback (it regulates the pressing force) or
 //!   without (it presses to a depth it chose, as an operator who only sees the tip does).
-//! - [`ChunkModel`] (`ff_il`, `nf_il`): learned from the experts' demonstrations.
+//! - [`ActPolicy`] (`ff_act`, `nf_act`): ACT, the paper's policy — a transformer
+//!   encoder–decoder over the masks, force and tip displacement, trained as a CVAE on one
+//!   expert's demonstrations (the `skills_act` crate).
+//! - [`ChunkModel`] (`ff_ridge`, `nf_ridge`): a baseline learned from the same
+//!   demonstrations, ridge regression from hand-made features to the chunk.
 
+mod act;
 mod demo;
 pub(crate) mod expert;
 mod features;
@@ -23,10 +28,11 @@ mod mp;
 mod observation;
 mod policy;
 
+pub use act::{ActPolicy, frame};
 pub use demo::{DemoSink, DemoStep, Episode, RleMask};
 pub use expert::{Expert, ExpertParams};
 pub use features::{FEATURE_SET, FEATURES, features};
 pub use learned::{ChunkModel, FitReport, ModelError};
 pub use mp::{MotionPlan, MpParams};
 pub use observation::Observation;
-pub use policy::{Policy, PolicyKind};
+pub use policy::{ModelKind, Policy, PolicyKind};

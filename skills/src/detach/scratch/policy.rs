@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use hal::{ControlMode, Vec3};
 
-use super::{ChunkModel, Expert, MotionPlan, Observation};
+use super::{ActPolicy, ChunkModel, Expert, MotionPlan, Observation};
 use crate::motion::move_to::impedance_mode;
 
 /// A policy's name in tree files.
@@ -16,26 +16,49 @@ pub enum PolicyKind {
     ExpertFf,
     /// The scripted expert without force feedback.
     ExpertNf,
-    /// Learned from force-feedback demonstrations.
-    FfIl,
-    /// Learned from demonstrations without force feedback.
-    NfIl,
+    /// ACT trained on force-feedback demonstrations.
+    FfAct,
+    /// ACT trained on demonstrations without force feedback.
+    NfAct,
+    /// The ridge baseline fitted to force-feedback demonstrations.
+    FfRidge,
+    /// The ridge baseline fitted to demonstrations without force feedback.
+    NfRidge,
+}
+
+/// Which kind of model file a learned policy runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// ACT ([`ActPolicy`]).
+    Act,
+    /// Ridge regression ([`ChunkModel`]).
+    Ridge,
 }
 
 impl PolicyKind {
     /// Every policy, in table order.
-    pub const ALL: [PolicyKind; 5] = [
+    pub const ALL: [PolicyKind; 7] = [
         PolicyKind::Mp,
-        PolicyKind::NfIl,
-        PolicyKind::FfIl,
+        PolicyKind::NfRidge,
+        PolicyKind::FfRidge,
+        PolicyKind::NfAct,
+        PolicyKind::FfAct,
         PolicyKind::ExpertNf,
         PolicyKind::ExpertFf,
     ];
 
     /// Every name a tree may give: each policy's [`PolicyKind::name`], in the order of
     /// [`PolicyKind::ALL`], and `expert` (the scripted expert with force feedback).
-    pub const NAMES: [&'static str; 6] =
-        ["mp", "nf_il", "ff_il", "expert_nf", "expert_ff", "expert"];
+    pub const NAMES: [&'static str; 8] = [
+        "mp",
+        "nf_ridge",
+        "ff_ridge",
+        "nf_act",
+        "ff_act",
+        "expert_nf",
+        "expert_ff",
+        "expert",
+    ];
 
     /// The name trees and the CLI use.
     pub fn name(self) -> &'static str {
@@ -43,8 +66,10 @@ impl PolicyKind {
             PolicyKind::Mp => "mp",
             PolicyKind::ExpertFf => "expert_ff",
             PolicyKind::ExpertNf => "expert_nf",
-            PolicyKind::FfIl => "ff_il",
-            PolicyKind::NfIl => "nf_il",
+            PolicyKind::FfAct => "ff_act",
+            PolicyKind::NfAct => "nf_act",
+            PolicyKind::FfRidge => "ff_ridge",
+            PolicyKind::NfRidge => "nf_ridge",
         }
     }
 
@@ -52,6 +77,12 @@ impl PolicyKind {
     pub fn parse(s: &str) -> Result<Self, String> {
         if s == "expert" {
             return Ok(PolicyKind::ExpertFf);
+        }
+        if let Some(side) = s.strip_suffix("_il").filter(|p| *p == "ff" || *p == "nf") {
+            return Err(format!(
+                "unknown policy {s:?}: the ridge model once called {s} is now {side}_ridge, \
+                 and ACT is {side}_act"
+            ));
         }
         Self::ALL
             .into_iter()
@@ -66,7 +97,16 @@ impl PolicyKind {
 
     /// Whether it runs a trained model.
     pub fn learned(self) -> bool {
-        matches!(self, PolicyKind::FfIl | PolicyKind::NfIl)
+        self.model().is_some()
+    }
+
+    /// The kind of model a learned policy runs.
+    pub fn model(self) -> Option<ModelKind> {
+        match self {
+            PolicyKind::FfAct | PolicyKind::NfAct => Some(ModelKind::Act),
+            PolicyKind::FfRidge | PolicyKind::NfRidge => Some(ModelKind::Ridge),
+            _ => None,
+        }
     }
 
     /// Whether it is a scripted expert (and with force feedback).
@@ -86,8 +126,10 @@ pub enum Policy {
     Mp(Option<MotionPlan>),
     /// A scripted expert (boxed: its random stream is large).
     Expert(Box<Expert>),
-    /// A trained model.
-    Learned(Arc<ChunkModel>),
+    /// The ridge baseline.
+    Ridge(Arc<ChunkModel>),
+    /// ACT.
+    Act(Arc<ActPolicy>),
 }
 
 impl Policy {
@@ -100,18 +142,23 @@ impl Policy {
         }
     }
 
-    /// The next `chunk` actions (tip frame, m) for an observation at step `period` s.
-    pub fn act(&mut self, obs: &Observation, chunk: usize, period: f64) -> Vec<Vec3> {
-        match self {
-            Policy::Mp(Some(plan)) => plan.act(obs, chunk, period),
-            Policy::Mp(None) => vec![Vec3::zeros(); chunk],
-            Policy::Expert(e) => e.act(obs, chunk, period),
-            Policy::Learned(m) => {
-                let mut c = m.predict(obs);
-                c.resize(chunk, *c.last().unwrap_or(&Vec3::zeros()));
-                c
-            }
-        }
+    /// The next `chunk` actions (tip frame, m) for an observation at step `period` s;
+    /// an error when a model fails to run.
+    pub fn act(&mut self, obs: &Observation, chunk: usize, period: f64) -> Result<Vec<Vec3>, String> {
+        let mut c = match self {
+            Policy::Mp(Some(plan)) => return Ok(plan.act(obs, chunk, period)),
+            Policy::Mp(None) => return Ok(vec![Vec3::zeros(); chunk]),
+            Policy::Expert(e) => return Ok(e.act(obs, chunk, period)),
+            Policy::Ridge(m) => m.predict(obs),
+            Policy::Act(m) => m.predict(obs).map_err(|e| e.to_string())?,
+        };
+        c.resize(chunk, *c.last().unwrap_or(&Vec3::zeros()));
+        Ok(c)
+    }
+
+    /// Whether it looks at the camera's masks at every step.
+    pub fn sees_masks(&self) -> bool {
+        matches!(self, Policy::Ridge(_) | Policy::Act(_))
     }
 
     /// Whether the policy has finished its stroke.
@@ -141,6 +188,11 @@ mod tests {
             assert!(PolicyKind::parse(name).is_ok(), "{name}");
         }
         let e = PolicyKind::parse("act").unwrap_err();
-        assert!(e.contains("mp, nf_il, ff_il"), "{e}");
+        assert!(e.contains("mp, nf_ridge, ff_ridge, nf_act, ff_act"), "{e}");
+        let e = PolicyKind::parse("ff_il").unwrap_err();
+        assert!(e.contains("now ff_ridge") && e.contains("ff_act"), "{e}");
+        assert_eq!(PolicyKind::FfAct.model(), Some(ModelKind::Act));
+        assert_eq!(PolicyKind::NfRidge.model(), Some(ModelKind::Ridge));
+        assert_eq!(PolicyKind::Mp.model(), None);
     }
 }
