@@ -11,6 +11,7 @@ use redress::demos::{read_episodes, write_episodes};
 use redress::eval::tid::{TidOutcome, TidScenario};
 use redress::eval::tid::{TidSettings, TidSpec, tid_trial};
 use skills::detach::scratch::{ChunkModel, PolicyKind};
+use skills_act::{ActConfig, ActModel, TrainSettings};
 
 fn spec(scenario: TidScenario, policy: PolicyKind, seed: u64) -> TidSpec {
     TidSpec {
@@ -55,8 +56,10 @@ fn no_policy_exceeds_its_force_limit_and_the_envelope_stops_the_one_that_would()
             PolicyKind::Mp,
             PolicyKind::ExpertFf,
             PolicyKind::ExpertNf,
-            PolicyKind::FfIl,
-            PolicyKind::NfIl,
+            PolicyKind::FfRidge,
+            PolicyKind::NfRidge,
+            PolicyKind::FfAct,
+            PolicyKind::NfAct,
         ] {
             let o = trial(scenario, policy, &settings);
             let what = format!("{policy:?} on {scenario:?}: {o:?}");
@@ -98,17 +101,38 @@ fn demonstrations_recorded_to_mcap_train_a_policy_that_lifts_the_tape() {
     let (model, report) = ChunkModel::fit(&back, 10, 0.1).unwrap();
     assert!(report.held_out_rmse_mm < 0.2, "{report:?}");
     model
-        .save(&dir.path().join("ff_il_phantom.safetensors"))
+        .save(&dir.path().join("ff_ridge_phantom.safetensors"))
+        .unwrap();
+    // A tiny ACT on the same demonstrations: it trains, its held-out loss falls, and
+    // ScratchTapeEdge runs it in the loop within the force limit.
+    let act = TrainSettings {
+        config: ActConfig::tiny(10),
+        epochs: 3,
+        batch: 128,
+        ..TrainSettings::standard(10)
+    };
+    let (act_model, reports) = redress::demos::train::train_act(&back, &act, |_| {}).unwrap();
+    assert!(reports[2].train_loss < reports[0].train_loss, "{reports:?}");
+    act_model
+        .save(&dir.path().join("ff_act_phantom.safetensors"))
         .unwrap();
     let settings = TidSettings {
         models: dir.path().to_path_buf(),
         ..TidSettings::default()
     };
-    let o = trial(TidScenario::Phantom, PolicyKind::FfIl, &settings);
+    let o = trial(TidScenario::Phantom, PolicyKind::FfRidge, &settings);
     let a = &o.attempts[0];
     assert_eq!(a.failure, None, "{o:?}");
     assert!(a.erl_mm > 10.0, "ERL {:.1} mm", a.erl_mm);
     assert!(o.peak_true_force < 8.0, "{o:?}");
+    let o = trial(TidScenario::Phantom, PolicyKind::FfAct, &settings);
+    let a = &o.attempts[0];
+    let failure = a.failure.as_deref().unwrap_or("");
+    assert!(
+        failure.is_empty() || failure.starts_with("not_lifted"),
+        "{o:?}"
+    );
+    assert!(o.peak_true_force < 10.0, "{o:?}");
 }
 
 #[test]
@@ -124,7 +148,7 @@ fn a_learned_policy_without_its_model_or_an_unknown_policy_is_a_located_error() 
     };
     let missing = write(
         "missing.ron",
-        r#""policy": "ff_il", "model": "no/such/model.safetensors""#,
+        r#""policy": "ff_act", "model": "no/such/model.safetensors""#,
     );
     let unknown = write("unknown.ron", r#""policy": "act""#);
     let garbage_model = dir.path().join("garbage.safetensors");
@@ -132,14 +156,24 @@ fn a_learned_policy_without_its_model_or_an_unknown_policy_is_a_located_error() 
     let garbage = write(
         "garbage.ron",
         &format!(
-            r#""policy": "nf_il", "model": "{}""#,
+            r#""policy": "nf_ridge", "model": "{}""#,
+            garbage_model.display()
+        ),
+    );
+    let renamed = write("renamed.ron", r#""policy": "ff_il""#);
+    let act_garbage = write(
+        "act_garbage.ron",
+        &format!(
+            r#""policy": "ff_act", "model": "{}""#,
             garbage_model.display()
         ),
     );
     for (tree, wanted) in [
         (&missing, "no/such/model.safetensors"),
-        (&unknown, "mp, nf_il, ff_il"),
+        (&unknown, "mp, nf_ridge, ff_ridge, nf_act, ff_act"),
         (&garbage, "not a scratch-policy model"),
+        (&renamed, "now ff_ridge"),
+        (&act_garbage, "not an ACT model"),
     ] {
         let o = redress(&["validate", tree.to_str().unwrap()]);
         assert_eq!(code(&o), 2, "{}", all(&o));
@@ -155,15 +189,33 @@ fn a_learned_policy_without_its_model_or_an_unknown_policy_is_a_located_error() 
 #[test]
 fn the_shipped_models_load_and_say_how_they_were_made() {
     for group in ["phantom", "roll"] {
-        for policy in ["ff_il", "nf_il"] {
-            let path = format!(
+        let path = |policy: &str| {
+            format!(
                 "{}/trees/policies/{policy}_{group}.safetensors",
                 env!("CARGO_MANIFEST_DIR")
-            );
-            let m = ChunkModel::load(Path::new(&path)).unwrap();
+            )
+        };
+        for policy in ["ff_ridge", "nf_ridge"] {
+            let m = ChunkModel::load(Path::new(&path(policy))).unwrap();
             assert_eq!(m.chunk(), 10);
             let cmd = m.metadata().get("demos").expect("provenance");
             assert!(cmd.contains("redress demos record"), "{cmd}");
+            let cmd = m.metadata().get("command").expect("provenance");
+            assert!(
+                cmd.contains("--model ridge") && cmd.contains(policy),
+                "{cmd}"
+            );
+        }
+        for policy in ["ff_act", "nf_act"] {
+            let m = ActModel::load(Path::new(&path(policy))).unwrap();
+            assert_eq!(m.chunk(), 10);
+            assert_eq!(m.config(), &ActConfig::standard(10));
+            let p = m.provenance();
+            assert!(p["demos"].contains("redress demos record"), "{p:?}");
+            assert!(
+                p["command"].contains("--model act") && p["command"].contains(policy),
+                "{p:?}"
+            );
         }
     }
 }

@@ -18,15 +18,15 @@ pub fn write_tid_csv(w: &mut dyn Write, records: &[TidRecord]) -> io::Result<()>
                 for (k, a) in o.attempts.iter().enumerate() {
                     writeln!(
                         w,
-                        "{},{},{},{},{},{:.3},{:.3},{:.3},{},{:.3},{}",
+                        "{},{},{},{},{},{:.3},{},{},{},{:.3},{}",
                         s.scenario.name(),
                         s.policy.name(),
                         s.trial,
                         s.seed,
                         k + 1,
                         a.erl_mm,
-                        a.mean_force,
-                        a.peak_force,
+                        a.mean_force.map_or(String::new(), |f| format!("{f:.3}")),
+                        a.peak_force.map_or(String::new(), |f| format!("{f:.3}")),
                         a.align_error_mm
                             .map_or(String::new(), |e| format!("{e:.3}")),
                         o.peak_true_force,

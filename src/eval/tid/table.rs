@@ -18,7 +18,7 @@ pub fn write_tid_table(w: &mut dyn Write, plan: &TidPlan, cells: &[TidCell]) -> 
     writeln!(
         w,
         "Tape initial detachment: mean ± std over {} trials, first attempt of ≤ 10 s \
-         (a failed attempt counts with what it lifted)",
+         (a failed attempt counts with what it lifted; force over the attempts that touched)",
         plan.trials
     )?;
     write!(w, "{:<10}", "method")?;
@@ -43,18 +43,28 @@ pub fn write_tid_table(w: &mut dyn Write, plan: &TidPlan, cells: &[TidCell]) -> 
     }
     let notes: Vec<String> = cells
         .iter()
-        .filter(|c| !c.failures.is_empty() || c.errors > 0)
+        .filter(|c| !c.failures.is_empty() || c.errors > 0 || c.no_contact > 0)
         .map(|c| {
             let codes: Vec<String> = c
                 .failures
                 .iter()
                 .map(|(code, n)| format!("{n}× {code}"))
                 .collect();
+            let mut parts = Vec::new();
+            if !codes.is_empty() {
+                parts.push(format!("first attempts failed {}", codes.join(", ")));
+            }
+            if c.no_contact > 0 {
+                parts.push(format!(
+                    "{} first attempts never pressed on the surface (no force)",
+                    c.no_contact
+                ));
+            }
             let mut text = format!(
-                "{} on {}: first attempts failed {}",
+                "{} on {}: {}",
                 c.method.name(),
                 c.scenario.name(),
-                codes.join(", ")
+                parts.join("; ")
             );
             if c.errors > 0 {
                 text.push_str(&format!("; {} trials did not run", c.errors));

@@ -16,10 +16,11 @@ use crate::run::{Finish, Robot, Run, Settings, SimRobot, World};
 pub struct AttemptOutcome {
     /// The tape's effective removal length after it, mm (the furthest any attempt got).
     pub erl_mm: f64,
-    /// Largest force on the surface the F/T sensor measured during the scratch, N.
-    pub peak_force: f64,
-    /// Mean force while touching, N.
-    pub mean_force: f64,
+    /// Largest force on the surface the F/T sensor measured during the scratch, N; `None`
+    /// when the attempt never pressed on the surface (it failed before, or never touched).
+    pub peak_force: Option<f64>,
+    /// Mean force while touching, N; `None` likewise (never 0 standing in for "no data").
+    pub mean_force: Option<f64>,
     /// How far the nail landed from where it aimed, mm.
     pub align_error_mm: Option<f64>,
     /// `code: message` of the failing node, when the attempt failed.
@@ -179,14 +180,18 @@ pub fn run_trial(
             )),
         };
         let bb = tree.blackboard();
+        // ScratchTapeEdge writes its forces when it ends; a mean of 0 means it never
+        // pressed beyond the touch threshold. Either way there is no force to average.
+        let mean_force = bb.get::<f64>("mean").ok().filter(|m| *m > 0.0);
+        let peak_force = mean_force.and_then(|_| bb.get::<f64>("peak").ok());
         let erl = world
             .sim()
             .and_then(|s| s.truth().lifted_edge())
             .unwrap_or(0.0);
         attempts.push(AttemptOutcome {
             erl_mm: erl * 1e3,
-            peak_force: bb.get("peak").unwrap_or(0.0),
-            mean_force: bb.get("mean").unwrap_or(0.0),
+            peak_force,
+            mean_force,
             align_error_mm: bb.get("align_error").ok(),
             failure,
         });
