@@ -144,7 +144,12 @@ impl Policy {
 
     /// The next `chunk` actions (tip frame, m) for an observation at step `period` s;
     /// an error when a model fails to run.
-    pub fn act(&mut self, obs: &Observation, chunk: usize, period: f64) -> Result<Vec<Vec3>, String> {
+    pub fn act(
+        &mut self,
+        obs: &Observation,
+        chunk: usize,
+        period: f64,
+    ) -> Result<Vec<Vec3>, String> {
         let mut c = match self {
             Policy::Mp(Some(plan)) => return Ok(plan.act(obs, chunk, period)),
             Policy::Mp(None) => return Ok(vec![Vec3::zeros(); chunk]),
