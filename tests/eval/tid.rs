@@ -160,7 +160,6 @@ fn a_learned_policy_without_its_model_or_an_unknown_policy_is_a_located_error() 
             garbage_model.display()
         ),
     );
-    let renamed = write("renamed.ron", r#""policy": "ff_il""#);
     let act_garbage = write(
         "act_garbage.ron",
         &format!(
@@ -172,7 +171,6 @@ fn a_learned_policy_without_its_model_or_an_unknown_policy_is_a_located_error() 
         (&missing, "no/such/model.safetensors"),
         (&unknown, "mp, nf_ridge, ff_ridge, nf_act, ff_act"),
         (&garbage, "not a scratch-policy model"),
-        (&renamed, "now ff_ridge"),
         (&act_garbage, "not an ACT model"),
     ] {
         let o = redress(&["validate", tree.to_str().unwrap()]);

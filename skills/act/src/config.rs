@@ -89,7 +89,7 @@ impl ActConfig {
         }
         // Each 3×3 stride-2 convolution must tile its input exactly: candle's backward
         // pass has no output padding for the row or column a stride would drop.
-        if (self.image_h - 1) % 4 != 0 || (self.image_w - 1) % 4 != 0 {
+        if !(self.image_h - 1).is_multiple_of(4) || !(self.image_w - 1).is_multiple_of(4) {
             return bad(format!(
                 "image {}×{}: width and height must be 4·n + 1 (two stride-2 convolutions)",
                 self.image_w, self.image_h
@@ -110,7 +110,7 @@ impl ActConfig {
                 return bad(format!("{name} = {v} is not in 1..=4096"));
             }
         }
-        if self.d_model % self.heads != 0 {
+        if !self.d_model.is_multiple_of(self.heads) {
             return bad(format!(
                 "{} heads do not divide d_model = {}",
                 self.heads, self.d_model

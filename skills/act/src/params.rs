@@ -32,7 +32,8 @@ pub(crate) struct Params {
 
 enum Source {
     New {
-        rng: ChaCha8Rng,
+        // Boxed: the generator's state is large beside a map's handle.
+        rng: Box<ChaCha8Rng>,
         vars: Vec<(String, Var)>,
     },
     Loaded(HashMap<String, Tensor>),
@@ -43,7 +44,7 @@ impl Params {
     pub(crate) fn new(seed: u64) -> Self {
         Params {
             source: Source::New {
-                rng: ChaCha8Rng::seed_from_u64(seed),
+                rng: Box::new(ChaCha8Rng::seed_from_u64(seed)),
                 vars: Vec::new(),
             },
             device: Device::Cpu,
@@ -78,7 +79,7 @@ impl Params {
                     Init::Normal(std) => {
                         let d = Normal::new(0.0, std)
                             .map_err(|e| ActError::Config(format!("{name}: {e}")))?;
-                        (0..n).map(|_| d.sample(rng) as f32).collect()
+                        (0..n).map(|_| d.sample(&mut **rng) as f32).collect()
                     }
                 };
                 let var = Var::from_tensor(&Tensor::from_vec(values, shape, &self.device)?)?;
