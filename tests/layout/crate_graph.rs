@@ -49,15 +49,24 @@ fn workspace_deps() -> BTreeMap<String, Vec<String>> {
 #[test]
 fn each_crate_depends_only_on_the_crates_below_it() {
     let deps = workspace_deps();
-    let allowed: [(&str, &[&str]); 6] = [
+    let allowed: [(&str, &[&str]); 7] = [
         ("bt_core", &[]),
+        // The ACT network knows nothing of the robot: plain frames in, chunks out.
+        ("skills_act", &[]),
         ("hal", &["bt_core"]),
         ("hal_drivers", &["bt_core", "hal"]),
         ("sim_hal", &["hal"]),
-        ("skills", &["bt_core", "hal"]),
+        ("skills", &["bt_core", "hal", "skills_act"]),
         (
             "redress",
-            &["bt_core", "hal", "hal_drivers", "sim_hal", "skills"],
+            &[
+                "bt_core",
+                "hal",
+                "hal_drivers",
+                "sim_hal",
+                "skills",
+                "skills_act",
+            ],
         ),
     ];
     assert_eq!(
