@@ -9,6 +9,7 @@ use std::sync::{Arc, Mutex};
 use serde::Serialize;
 use tokio::sync::watch;
 
+use crate::console::error::HttpError;
 use crate::console::operator::{ConsoleOperator, Pending};
 
 /// A step as the live page lists it.
@@ -80,5 +81,11 @@ impl Hub {
             .unwrap_or_else(|p| p.into_inner())
             .get(&id)
             .cloned()
+    }
+
+    /// Run `id` in progress, or a 404 that says it is not.
+    pub fn running(&self, id: i64) -> Result<Arc<LiveRun>, HttpError> {
+        self.get(id)
+            .ok_or_else(|| HttpError::not_found(format!("run {id} in progress")))
     }
 }

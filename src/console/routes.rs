@@ -300,10 +300,7 @@ async fn run_confirm(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
-    let live = s
-        .hub
-        .get(id)
-        .ok_or_else(|| HttpError::not_found(format!("run {id} in progress")))?;
+    let live = s.hub.running(id)?;
     let ticket: u64 = field(&f, "ticket")?
         .parse()
         .map_err(|_| HttpError::bad("ticket must be a whole number"))?;
@@ -350,10 +347,7 @@ async fn run_stop(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
-    let live = s
-        .hub
-        .get(id)
-        .ok_or_else(|| HttpError::not_found(format!("run {id} in progress")))?;
+    let live = s.hub.running(id)?;
     live.stop.store(true, Ordering::Relaxed);
     s.db.audit(Some(&user.0.name), "stop", &format!("run {id}"))?;
     Ok(axum::http::StatusCode::NO_CONTENT.into_response())
@@ -364,10 +358,7 @@ async fn run_events(
     _user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, HttpError> {
-    let live = s
-        .hub
-        .get(id)
-        .ok_or_else(|| HttpError::not_found(format!("run {id} in progress")))?;
+    let live = s.hub.running(id)?;
     let rx = live.tx.subscribe();
     // The current snapshot first, then each new one; a slow browser skips to the latest.
     let stream = futures_util::stream::unfold((rx, true), |(mut rx, first)| async move {

@@ -137,52 +137,43 @@ async fn wait_text(c: &Client, css: &str, secs: u64, ok: impl Fn(&str) -> bool) 
     }
 }
 
+/// Type `text` into the field with id `id`.
+async fn type_into(c: &Client, id: &str, text: &str) {
+    c.find(Locator::Id(id))
+        .await
+        .unwrap_or_else(|e| panic!("field #{id}: {e}"))
+        .send_keys(text)
+        .await
+        .unwrap_or_else(|e| panic!("typing into #{id}: {e}"));
+}
+
+/// Click the element `at` finds.
+async fn click(c: &Client, at: Locator<'_>) {
+    let what = format!("{at:?}");
+    c.find(at)
+        .await
+        .unwrap_or_else(|e| panic!("{what}: {e}"))
+        .click()
+        .await
+        .unwrap_or_else(|e| panic!("clicking {what}: {e}"));
+}
+
 async fn log_in(c: &Client, s: &Server) {
     c.goto(&format!("http://{}/login", s.addr))
         .await
         .expect("login page");
-    c.find(Locator::Id("name"))
-        .await
-        .expect("name")
-        .send_keys(USER)
-        .await
-        .expect("typed");
-    c.find(Locator::Id("password"))
-        .await
-        .expect("pw")
-        .send_keys(PASSWORD)
-        .await
-        .expect("typed");
-    c.find(Locator::Id("login"))
-        .await
-        .expect("button")
-        .click()
-        .await
-        .expect("clicked");
+    type_into(c, "name", USER).await;
+    type_into(c, "password", PASSWORD).await;
+    click(c, Locator::Id("login")).await;
     wait_text(c, "h1", 10, |t| t == "Patients").await;
 }
 
 /// Add patient `id` and start the leg on them, ticking the checklist.
 async fn start_leg(c: &Client, id: &str, screens: bool) {
-    c.find(Locator::Id("pseudonym"))
-        .await
-        .expect("field")
-        .send_keys(id)
-        .await
-        .expect("typed");
-    c.find(Locator::Id("add-patient"))
-        .await
-        .expect("button")
-        .click()
-        .await
-        .expect("clicked");
+    type_into(c, "pseudonym", id).await;
+    click(c, Locator::Id("add-patient")).await;
     wait_text(c, "h1", 10, |t| t.contains(id)).await;
-    c.find(Locator::Css("#body .site[data-site=leg] circle"))
-        .await
-        .expect("the leg on the body")
-        .click()
-        .await
-        .expect("clicked");
+    click(c, Locator::Css("#body .site[data-site=leg] circle")).await;
     if screens {
         shot(c, "3-patient-and-new-run").await;
     }
@@ -194,24 +185,14 @@ async fn start_leg(c: &Client, id: &str, screens: bool) {
             .await
             .expect("ticked");
     }
-    c.find(Locator::Id("start"))
-        .await
-        .expect("start")
-        .click()
-        .await
-        .expect("clicked");
+    click(c, Locator::Id("start")).await;
     wait_text(c, "#state", 20, |t| t == "running" || t == "waiting").await;
 }
 
 /// Approve the gate whose question contains `about`.
 async fn approve(c: &Client, about: &str) {
     wait_text(c, "#question-text", 120, |t| t.contains(about)).await;
-    c.find(Locator::Id("approve"))
-        .await
-        .expect("approve")
-        .click()
-        .await
-        .expect("clicked");
+    click(c, Locator::Id("approve")).await;
     wait_text(c, "#state", 30, |t| t == "running").await;
 }
 
@@ -239,12 +220,7 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
         shot(c, "5-live-running").await;
         let outcome = wait_text(c, "#outcome", 300, |t| !t.is_empty()).await;
         assert!(outcome.contains("completed"), "{outcome}");
-        c.find(Locator::Id("report-link"))
-            .await
-            .expect("link")
-            .click()
-            .await
-            .expect("clicked");
+        click(c, Locator::Id("report-link")).await;
         let headline = wait_text(c, "#headline", 10, |t| !t.is_empty()).await;
         assert!(headline.contains("completed"), "{headline}");
         assert!(text(c, "table").await.contains("Highest force on the skin"));
@@ -271,21 +247,11 @@ fn browser_stop_mid_motion_runs_the_safe_abort_and_keeps_the_record() {
         approve(c, "Peel").await;
         // The peel is under way: not at a gate.
         wait_text(c, "#activity", 60, |t| t.contains("Peeling")).await;
-        c.find(Locator::Id("stop"))
-            .await
-            .expect("stop")
-            .click()
-            .await
-            .expect("clicked");
+        click(c, Locator::Id("stop")).await;
         let outcome = wait_text(c, "#outcome", 60, |t| !t.is_empty()).await;
         assert!(outcome.contains("Stopped by the operator"), "{outcome}");
         shot(c, "7-live-stopped").await;
-        c.find(Locator::Id("report-link"))
-            .await
-            .expect("link")
-            .click()
-            .await
-            .expect("clicked");
+        click(c, Locator::Id("report-link")).await;
         let left = wait_text(c, "#left-in", 10, |t| !t.is_empty()).await;
         assert!(
             left.contains("backed off") || left.contains("holding"),
