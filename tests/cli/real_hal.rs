@@ -11,6 +11,7 @@ const TREE: &str = "trees/examples/sensors_check.ron";
 
 #[test]
 fn the_sensor_check_runs_unchanged_on_the_simulator_and_on_the_drivers() {
+    let _alone = crate::wall_clock();
     let sim = redress(&["run", TREE, "-q"]);
     assert_eq!(sim.status.code(), Some(0), "{}", all(&sim));
 

@@ -23,6 +23,14 @@ struct Browser {
     _profile: tempfile::TempDir,
 }
 
+impl Browser {
+    /// End the browser session (chromedriver quits Chromium with it; killing chromedriver
+    /// alone would leave Chromium running).
+    async fn quit(&self) {
+        let _ = self.client.clone().close().await;
+    }
+}
+
 impl Drop for Browser {
     fn drop(&mut self) {
         let _ = self.driver.kill();
@@ -201,6 +209,7 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
     if !browser_here("browser_whole_flow") {
         return;
     }
+    let _alone = crate::wall_clock();
     let s = Server::start("100");
     let started = Instant::now();
     runtime().block_on(async {
@@ -225,6 +234,7 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
         assert!(headline.contains("completed"), "{headline}");
         assert!(text(c, "table").await.contains("Highest force on the skin"));
         shot(c, "6-report").await;
+        b.quit().await;
     });
     println!(
         "browser whole flow: {:.1} s",
@@ -237,6 +247,7 @@ fn browser_stop_mid_motion_runs_the_safe_abort_and_keeps_the_record() {
     if !browser_here("browser_stop_mid_motion") {
         return;
     }
+    let _alone = crate::wall_clock();
     let s = Server::start("100");
     let started = Instant::now();
     runtime().block_on(async {
@@ -258,6 +269,7 @@ fn browser_stop_mid_motion_runs_the_safe_abort_and_keeps_the_record() {
             "{left}"
         );
         shot(c, "8-report-after-stop").await;
+        b.quit().await;
     });
     let recordings = std::fs::read_dir(s.data.path().join("recordings")).expect("recordings");
     assert_eq!(recordings.count(), 1, "the stopped run is recorded");
@@ -269,6 +281,7 @@ fn browser_pages_refuse_access_without_a_login() {
     if !browser_here("browser_refuses_without_login") {
         return;
     }
+    let _alone = crate::wall_clock();
     let s = Server::start("100");
     runtime().block_on(async {
         let b = browser().await;
@@ -281,5 +294,6 @@ fn browser_pages_refuse_access_without_a_login() {
             assert_eq!(url.path(), "/login", "{page} sent to the login");
             assert_eq!(text(c, "h1").await, "Log in");
         }
+        b.quit().await;
     });
 }
