@@ -16,7 +16,7 @@ use futures_util::stream::Stream;
 
 use crate::console::assets::get as asset_named;
 use crate::console::auth::{self, LoggedIn};
-use crate::console::db::Skin;
+use crate::console::db::{Patient, RunRow, Skin};
 use crate::console::error::HttpError;
 use crate::console::pages::{layout::page, live, login, patients, report};
 use crate::console::plain_report::PlainReport;
@@ -53,6 +53,18 @@ fn field<'a>(f: &'a Fields, name: &str) -> Result<&'a str, HttpError> {
     f.get(name)
         .map(String::as_str)
         .ok_or_else(|| HttpError::bad(format!("the form has no field '{name}'")))
+}
+
+/// Patient `id`, or a 404 that names it.
+fn patient_or_404(s: &AppState, id: i64) -> Result<Patient, HttpError> {
+    s.db.patient(id)?
+        .ok_or_else(|| HttpError::not_found(format!("patient {id}")))
+}
+
+/// Run `id` of the history, or a 404 that names it.
+fn run_or_404(s: &AppState, id: i64) -> Result<RunRow, HttpError> {
+    s.db.run(id)?
+        .ok_or_else(|| HttpError::not_found(format!("run {id}")))
 }
 
 fn csrf(user: &LoggedIn, f: &Fields) -> Result<(), HttpError> {
@@ -181,9 +193,7 @@ async fn patient_page(
     user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Html<String>, HttpError> {
-    let p =
-        s.db.patient(id)?
-            .ok_or_else(|| HttpError::not_found(format!("patient {id}")))?;
+    let p = patient_or_404(&s, id)?;
     let runs = s.db.runs_of(id)?;
     let body = patients::patient(
         &p,
@@ -230,9 +240,7 @@ async fn run_start(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
-    let p =
-        s.db.patient(id)?
-            .ok_or_else(|| HttpError::not_found(format!("patient {id}")))?;
+    let p = patient_or_404(&s, id)?;
     match start_a_run(&s, &user.0, &p, &f)? {
         Ok(run) => Ok(Redirect::to(&format!("/runs/{run}")).into_response()),
         Err(form) => {
@@ -256,9 +264,7 @@ async fn run_page(
     user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Response, HttpError> {
-    let run =
-        s.db.run(id)?
-            .ok_or_else(|| HttpError::not_found(format!("run {id}")))?;
+    let run = run_or_404(&s, id)?;
     if s.hub.get(id).is_some() {
         return Ok(Html(page(
             &format!("Run {id}: {}", run.procedure),
@@ -275,9 +281,7 @@ async fn report_page(
     user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Html<String>, HttpError> {
-    let run =
-        s.db.run(id)?
-            .ok_or_else(|| HttpError::not_found(format!("run {id}")))?;
+    let run = run_or_404(&s, id)?;
     let patient =
         s.db.patient(run.patient_id)?
             .map(|p| p.pseudonym)
