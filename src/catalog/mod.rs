@@ -213,7 +213,7 @@ mod tests {
         assert_eq!(c.ids(), ["leg"]);
         let bb = p.parameters.blackboard();
         let pull = bb.iter().find(|(k, _)| *k == "pull_mm").unwrap();
-        assert!(matches!(pull.1, Value::Float(v) if v == 160.0));
+        assert!(matches!(pull.1, Value::Float(v) if v == 168.0));
     }
 
     #[test]

@@ -7,11 +7,11 @@ use std::sync::Arc;
 use bt_core::Value;
 use serde::{Deserialize, Serialize};
 
-/// Tape the gripper holds beyond the blade before the cut, less what the pinch's test pull
-/// takes (it stops as soon as it feels the tape, about a millimetre), mm: the first strip
-/// needs this much more pulled than its length (`trees/prepare_tape.ron`: the gripper
-/// takes the span 40 mm out).
-const FIRST_PULL_EXTRA_MM: f64 = 40.0;
+/// How much farther out from the roll's end the first strip's pull goes than the strip is
+/// long, mm (`trees/prepare_tape.ron`: the gripper takes the span 40 mm out, and the
+/// tape from the end to the pinch and over the blade takes the rest; measured:
+/// `redress run leg` gives 119.9 mm strips for 120 mm asked).
+const FIRST_PULL_EXTRA_MM: f64 = 48.0;
 /// The same for every later strip, taken by the end hanging at the blade (GraspTail, 12 mm
 /// in from the blade): less of it is left on the roll's side of the pinch.
 const NEXT_PULL_EXTRA_MM: f64 = 22.0;

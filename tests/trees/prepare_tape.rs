@@ -1,7 +1,10 @@
 //! Preparing tape from a roll: lift its end, pinch, pull out, hand the span to the
 //! gripper, cut on the blade, measure the strip held between hand and gripper.
 
+use std::sync::Arc;
+
 use bt_core::{Status, Tree};
+use hal::ArmId;
 use redress::run::{Finish, Robot, Run, Settings, World};
 use sim_hal::Scenario;
 
@@ -35,6 +38,14 @@ fn the_prepare_tape_tree_pulls_cuts_and_measures_a_strip_for_ten_seeds() {
                         .outcome;
                     let bb = tree.blackboard();
                     let pulled: f64 = bb.get("pulled_mm").unwrap_or(0.0);
+                    // How far out from the roll's end, along the pull, the hand ended.
+                    let end: Arc<[f64]> = bb.get("tape_end").expect("the end was found");
+                    let feed: Arc<[f64]> = bb.get("feed").expect("the pull was aimed");
+                    let hand = world.robot().arm(ArmId::Hand).unwrap().state().tool;
+                    let out = (0..3)
+                        .map(|i| (hand.translation.vector[i] - end[i]) * feed[i])
+                        .sum::<f64>()
+                        * 1e3;
                     let length_mm: f64 = bb.get("length_mm").unwrap_or(0.0);
                     let strips = world.sim().expect("a simulation").truth().strip_reports();
                     let truth = strips.last().map_or(0.0, |s| s.length);
@@ -42,6 +53,7 @@ fn the_prepare_tape_tree_pulls_cuts_and_measures_a_strip_for_ten_seeds() {
                         seed,
                         o.finish,
                         pulled,
+                        out,
                         length_mm,
                         truth,
                         tree.failure().map(|f| f.reason.to_string()),
@@ -51,20 +63,21 @@ fn the_prepare_tape_tree_pulls_cuts_and_measures_a_strip_for_ten_seeds() {
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    for (seed, finish, pulled, length_mm, truth, why) in outcomes {
+    for (seed, finish, pulled, out, length_mm, truth, why) in outcomes {
         assert_eq!(
             finish,
             Finish::Done(Status::Success),
             "seed {seed}: {why:?}"
         );
-        // 185 mm asked for.
+        // 185 mm out from the roll's end asked for, part of it drawn by the test pull.
+        assert!((out - 185.0).abs() < 1.0, "seed {seed}: {out} mm out");
         assert!(
-            (pulled - 185.0).abs() < 2.0,
+            pulled > 150.0 && pulled < 185.0,
             "seed {seed}: pulled {pulled} mm"
         );
-        // The hand is 185 mm beyond where it started, the gripper 40 mm out: the strip
-        // between them is about 150 mm.
-        assert!((truth - 0.15).abs() < 0.01, "seed {seed}: strip {truth} m");
+        // The gripper 40 mm out, the tape from the end to the pinch and over the blade:
+        // the strip between them is about 185 − 48 mm (`trees/prepare_tape.ron`'s doc).
+        assert!((truth - 0.137).abs() < 0.003, "seed {seed}: strip {truth} m");
         assert!(
             (length_mm / 1e3 - truth).abs() < 0.002,
             "seed {seed}: measured {length_mm} mm of {truth} m"

@@ -5,7 +5,9 @@
 //!    flap at `depth_mm` from the tape's end, then down onto it at 5 mm/s.
 //! 2. Thumb and index close to `angle` with a force limit of `force` N.
 //! 3. No pinch force (the fingers closed on nothing): `miss`.
-//! 4. The test pull: the hand pulls along `normal` at 2 mm/s, at most `pull_mm` (the F/T
+//! 4. The test pull: the hand pulls along `normal` at 2 mm/s, at most `pull_mm` (more by
+//!    the flap's length beyond the pinch, `lifted_mm` − `depth_mm`, when it is `loose`: on a
+//!    roll that turns, the pull must first draw the flap taut) (the F/T
 //!    was zeroed above the flap, in free air). As soon as the F/T (averaged over ≈ 20 ms,
 //!    `sensing::ft::Averaged`) feels the tape pull the hand back with `min_pull_force` N,
 //!    the arm stops and holds still for 100 ms: a held flap is stiff (E·h·b/L ≈ 10 kN/m
@@ -122,6 +124,8 @@ bt_core::leaf_ports! {
         lifted_mm: in f64, required, unit("mm"), range(0.0..=1000.0);
         /// Pinch this far from the end.
         depth_mm: in f64 = 3.0, unit("mm"), range(1.0..=50.0);
+        /// The flap swings loose: it lies on a roll that turns freely on its spindle.
+        loose: in bool = false;
     }
 }
 
@@ -168,6 +172,20 @@ impl Aim {
         match self {
             Aim::Flap(p) => p.normal(cx),
             Aim::Tail(p) => p.normal(cx),
+        }
+    }
+
+    /// How far the test pull must go before the tape can pull back, m: the flap's length
+    /// from the pinch to where it is still stuck when it swings loose, nothing otherwise.
+    /// Found in `redress eval stress`: a roll turns until the flap leaves it almost
+    /// radially (`sim_hal::tape::feed`, the unwind test's geometry), so a 19 mm flap pinched
+    /// near its end hangs slack by most of its length, and a 6 mm pull felt nothing.
+    fn slack(&self, cx: &Ctx<'_, Robot>) -> Result<f64, Failure> {
+        match self {
+            Aim::Flap(p) if p.loose(cx)? => {
+                Ok((p.lifted_mm(cx)? - p.depth_mm(cx)?).max(0.0) * 1e-3)
+            }
+            Aim::Flap(_) | Aim::Tail(_) => Ok(0.0),
         }
     }
 }
@@ -317,7 +335,7 @@ impl GraspTape {
                     ));
                 }
                 let along = self.aim.normal(cx)?.normalize();
-                let pull = self.ports.pull_mm(cx)? * 1e-3;
+                let pull = self.ports.pull_mm(cx)? * 1e-3 + self.aim.slack(cx)?;
                 let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
                 let to = Pose::from_parts(
                     (tool.translation.vector + along * pull).into(),
@@ -444,8 +462,8 @@ pub fn manifest() -> NodeManifest {
     NodeManifest::action(
         NAME,
         "Pinches the flap a nail lifted (thumb and index, to `angle` with `force` N), \
-         `depth_mm` from the tape's end, and checks the grasp with a `pull_mm` pull that \
-         must feel `min_pull_force`. Fails with `miss` (nothing between the fingers) or \
+         `depth_mm` from the tape's end, and checks the grasp with a `pull_mm` pull (longer \
+         by the flap's slack when it is `loose`) that must feel `min_pull_force`. Fails with `miss` (nothing between the fingers) or \
          `slip` (the flap came out, or nothing pulls back).",
     )
     .failure("miss", "thumb and index closed on nothing: no tape between them")

@@ -77,13 +77,18 @@ fn command(
 /// 5 cm more leave room for the fingertip; higher, the gripper arm reaching the dispenser
 /// across the table nears full stretch and its shoulder a singularity (found in testing).
 pub(crate) const TRANSIT_HEIGHT: f64 = 0.18;
+/// The height travel keeps to when [`TRANSIT_HEIGHT`] is out of reach, m: still 2.5 cm above
+/// every site's skin. Found in `redress eval stress`: the hand arm over the far side of the
+/// hip, its elbow nearly straight, could not rise to 0.18 m there (stopped 0.1 mm short).
+const LOW_TRANSIT_HEIGHT: f64 = 0.155;
 /// Travel shorter than this across the table goes straight, m.
 const SHORT_HOP: f64 = 0.05;
 
 /// Travel `arm`'s tool to `to` at `speed` as [`straight`] does, but from a start below
 /// [`TRANSIT_HEIGHT`] more than [`SHORT_HOP`] away across the table it first rises to that
 /// height (or `to`'s, if higher), crosses over, and comes down onto `to`: a tool leaving
-/// the patient for the dispenser, or the other way, must not cut across the limb.
+/// the patient for the dispenser, or the other way, must not cut across the limb. Out of
+/// reach at that height, it keeps to [`LOW_TRANSIT_HEIGHT`] instead.
 pub(crate) fn transit(
     cx: &mut Ctx<'_, Robot>,
     arm: ArmId,
@@ -92,15 +97,10 @@ pub(crate) fn transit(
     what: &str,
 ) -> Result<(), Failure> {
     let from = cx.world.arm(arm).map_err(fail::hal)?.state().tool;
-    match transit_corners(&from, &to)[..] {
-        [_] => straight(cx, arm, to, speed, what),
-        ref corners => {
-            let path: Vec<Pose> = std::iter::once(from)
-                .chain(corners.iter().copied())
-                .collect();
-            through(cx, arm, &path, speed, what)
-        }
+    if let [_] = transit_corners(&from, &to, TRANSIT_HEIGHT)[..] {
+        return straight(cx, arm, to, speed, what);
     }
+    over(cx, arm, &[from], &to, speed, what)
 }
 
 /// How far a tool resting on a surface moves straight off it before travelling, m: past
@@ -123,18 +123,53 @@ pub(crate) fn leave(
     let from = cx.world.arm(arm).map_err(fail::hal)?.state().tool;
     let mut off = from;
     off.translation.vector += away * LIFT_OFF;
-    let mut corners = vec![from, off];
-    corners.extend(transit_corners(&off, &to));
-    through(cx, arm, &corners, speed, what)
+    over(cx, arm, &[from, off], &to, speed, what)
 }
 
-/// The poses [`transit`] passes after `from` on its way to `to`, `to` last.
-fn transit_corners(from: &Pose, to: &Pose) -> Vec<Pose> {
+/// Move through `start` (the first where the tool is now), then over to `to` at
+/// [`TRANSIT_HEIGHT`], or at [`LOW_TRANSIT_HEIGHT`] when the first is out of reach.
+fn over(
+    cx: &mut Ctx<'_, Robot>,
+    arm: ArmId,
+    start: &[Pose],
+    to: &Pose,
+    speed: f64,
+    what: &str,
+) -> Result<(), Failure> {
+    let Some(last) = start.last() else {
+        return Ok(());
+    };
+    let corners = |height: f64| -> Vec<Pose> {
+        let mut c = start.to_vec();
+        c.extend(transit_corners(last, to, height));
+        c
+    };
+    let high = corners(TRANSIT_HEIGHT);
+    match through(cx, arm, &high, speed, what) {
+        Err(e) if e.code == "unreachable" => {
+            let low = corners(LOW_TRANSIT_HEIGHT);
+            if low == high {
+                return Err(e);
+            }
+            through(cx, arm, &low, speed, what).map_err(|_| e)?;
+            cx.log(&format!(
+                "{what}: keeping {:.0} mm above the table, {:.0} mm is out of reach",
+                LOW_TRANSIT_HEIGHT * 1e3,
+                TRANSIT_HEIGHT * 1e3
+            ));
+            Ok(())
+        }
+        other => other,
+    }
+}
+
+/// The poses travel passes after `from` on its way to `to`, `to` last, keeping to `height`.
+fn transit_corners(from: &Pose, to: &Pose, height: f64) -> Vec<Pose> {
     let (a, b) = (from.translation.vector, to.translation.vector);
-    if a.z >= TRANSIT_HEIGHT || (b - a).xy().norm() < SHORT_HOP {
+    if a.z >= height || (b - a).xy().norm() < SHORT_HOP {
         return vec![*to];
     }
-    let z = TRANSIT_HEIGHT.max(b.z);
+    let z = height.max(b.z);
     let up = Pose::from_parts(nalgebra::Translation3::new(a.x, a.y, z), from.rotation);
     let over = Pose::from_parts(nalgebra::Translation3::new(b.x, b.y, z), to.rotation);
     vec![up, over, *to]

@@ -1,7 +1,12 @@
 //! PullTape: pull the tape the hand pinches off its roll, by a length, along a direction.
 //!
 //! The hand's tool moves `length_mm` along `direction` at `speed_mm_s` under position
-//! control (the roll turns on its spindle and the tape unwinds). At the end the F/T
+//! control (the roll turns on its spindle and the tape unwinds). Given `from` (the tape's
+//! end as it lay on the roll), the pull ends `length_mm` beyond it along `direction`
+//! instead, however far the grasp's test pull already drew the tape out: a loose flap's
+//! test pull takes up its slack (GraspTape's `loose`), and counted on top of it the strip
+//! came out longer by that slack (up to 14 mm over the tree tests' bound in
+//! `redress eval stress`). At the end the F/T
 //! sensor must feel the tape pull back with at least `min_tension` N and the pinch must
 //! still feel the tape; otherwise `slack` (the tape came out of the pinch, or is not
 //! attached). The envelope's limit is `force_limit` for the pull. Writes the length
@@ -13,7 +18,7 @@ use bt_core::{Ctx, Failure, Leaf, NodeManifest, NodeResult, Registry, RegistryEr
 use hal::{ArmId, Pose, Vec3};
 
 use crate::Robot;
-use crate::checks::{FORCE, FORCE_LIMIT, direction};
+use crate::checks::{FORCE, FORCE_LIMIT, direction, point};
 use crate::dressing::pinch::{HELD, pinch_force};
 use crate::fail;
 use crate::motion::straight::{hold_on_halt, progress, straight};
@@ -27,8 +32,10 @@ bt_core::leaf_ports! {
     struct Ports {
         /// Direction to pull along (world).
         direction: in Arc<[f64]>, required, check(direction -> Vec3);
-        /// Length to pull out.
+        /// Length to pull out (from `from`, when given).
         length_mm: in f64, required, unit("mm"), range(1.0..=1000.0);
+        /// Where the pull is measured from: the tape's end on the roll [x, y, z].
+        from: in Arc<[f64]>, optional, unit("m"), check(point -> Vec3);
         /// Pulling speed.
         speed_mm_s: in f64 = 20.0, unit("mm/s"), range(1.0..=100.0);
         /// Force limit on the hand.
@@ -59,7 +66,25 @@ impl Leaf<Robot> for PullTape {
         }
         cx.world.set_force_limit(limit).map_err(fail::hal)?;
         let tool = cx.world.arm(ArmId::Hand).map_err(fail::hal)?.state().tool;
-        let to = Pose::from_parts((tool.translation.vector + d * length).into(), tool.rotation);
+        let travel = match self.ports.from(cx)? {
+            Some(end) => {
+                let out = (tool.translation.vector - end).dot(&d);
+                if out >= length {
+                    return Err(Failure::port(
+                        "length_mm",
+                        format!(
+                            "the hand is already {:.0} mm out from `from`, at least the {:.0} mm \
+                             asked",
+                            out * 1e3,
+                            length * 1e3
+                        ),
+                    ));
+                }
+                length - out
+            }
+            None => length,
+        };
+        let to = Pose::from_parts((tool.translation.vector + d * travel).into(), tool.rotation);
         straight(cx, ArmId::Hand, to, speed, "pulling the tape out")?;
         self.from = Some(tool.translation.vector);
         Ok(Status::Running)
