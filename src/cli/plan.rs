@@ -3,17 +3,15 @@
 
 use std::path::PathBuf;
 
-use hal::kinematics::{IkConfig, ready_pose, solve};
-use hal::{ArmId, Hal, SurfaceMesh, Vec3, Waypoint};
+use hal::{ArmId, SurfaceMesh, Vec3, Waypoint};
 use serde::Serialize;
 use sim_hal::{Scenario, Sim};
-use skills::placement::{
-    ArmSetup, Execution, PlanParams, TapePlan, TurnAxis, check_arm, gripper_paths, plan,
-};
+use skills::placement::{Execution, PlanParams, TapePlan, TurnAxis, gripper_paths, plan};
 
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Io};
 use crate::cli::site_arg::SiteArg;
+use crate::console::preview::reach::arm_follows;
 
 /// Arguments of `redress plan`.
 #[derive(Debug, clap::Args)]
@@ -121,32 +119,6 @@ fn waypoints(w: &[Waypoint]) -> Vec<WaypointJson> {
         .collect()
 }
 
-/// Whether arm `id` follows `path`, starting where it holds the tape (it grasped its
-/// tape end at the path's first pose).
-fn reach(sim: &mut Sim, id: ArmId, path: &[Waypoint]) -> Result<(), String> {
-    let arm = sim.arm(id).map_err(|e| e.to_string())?;
-    let chain = arm.kinematics().ok_or("the arm has no kinematic model")?;
-    let base = arm.base();
-    let first = path.first().ok_or("empty path")?;
-    let q0 = solve(
-        &chain,
-        &ready_pose(),
-        &(base.inverse() * first.pose),
-        &IkConfig::default(),
-    )
-    .map_err(|e| format!("cannot reach the grasp pose: {e}"))?
-    .q;
-    check_arm(
-        path,
-        &ArmSetup {
-            chain: &chain,
-            base,
-            q0,
-        },
-    )
-    .map_err(|e| e.to_string())
-}
-
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     let mut scenario = Scenario::new(args.site.into(), 0);
     scenario.mesh = args.mesh.clone();
@@ -212,7 +184,7 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         ("start side (hand arm)", ArmId::Hand, &paths.start),
         ("end side (gripper arm)", ArmId::Gripper, &paths.end),
     ] {
-        match reach(&mut sim, id, path) {
+        match arm_follows(&mut sim, id, path) {
             Ok(()) => writeln!(io.out, "{name}: reachable")?,
             Err(e) => {
                 reachable = false;

@@ -4,6 +4,7 @@
 //! - [`db`]: users, sessions, patients, runs, the audit log, with migrations.
 //! - [`auth`]: Argon2id passwords, session cookies, CSRF tokens.
 //! - [`routes`]: the pages and forms; [`pages`]: their HTML.
+//! - [`preview`]: each planned strip on the site's skin and whether the arms reach it.
 //! - [`runner`]: a run on its own thread, its live [`live::Snapshot`] for every browser,
 //!   its gates answered by the [`operator::ConsoleOperator`], Stop as a safe abort.
 
@@ -15,6 +16,7 @@ pub mod live;
 pub mod operator;
 pub mod pages;
 pub mod plain_report;
+pub mod preview;
 pub mod routes;
 pub mod runner;
 mod start_run;

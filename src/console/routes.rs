@@ -6,7 +6,7 @@ use std::convert::Infallible;
 use std::sync::atomic::Ordering;
 
 use axum::Router;
-use axum::extract::{DefaultBodyLimit, Form, Path, State};
+use axum::extract::{DefaultBodyLimit, Form, Path, Query, State};
 use axum::http::header::{CACHE_CONTROL, CONTENT_TYPE, SET_COOKIE};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{Html, IntoResponse, Redirect, Response};
@@ -18,9 +18,10 @@ use crate::console::assets::get as asset_named;
 use crate::console::auth::{self, LoggedIn};
 use crate::console::db::{Patient, RunRow, Skin};
 use crate::console::error::HttpError;
-use crate::console::pages::{layout::page, live, login, patients, report};
+use crate::console::pages::{layout::page, live, login, patients, preview, report};
 use crate::console::plain_report::PlainReport;
-use crate::console::start_run::start as start_a_run;
+use crate::console::preview::preview as plan_preview;
+use crate::console::start_run::{Refused, check as check_form, start as start_a_run};
 use crate::console::state::AppState;
 
 /// Largest request body accepted (forms are small): larger ones get 413.
@@ -37,6 +38,7 @@ pub fn router(state: AppState) -> Router {
         .route("/logout", post(logout))
         .route("/patients", get(patients_page).post(patients_post))
         .route("/patients/{id}", get(patient_page).post(patient_edit))
+        .route("/patients/{id}/preview", get(preview_page))
         .route("/patients/{id}/runs", post(run_start))
         .route("/runs/{id}", get(run_page))
         .route("/runs/{id}/report", get(report_page))
@@ -192,21 +194,78 @@ async fn patient_page(
     State(s): State<AppState>,
     user: LoggedIn,
     Path(id): Path<i64>,
+    Query(values): Query<Fields>,
 ) -> Result<Html<String>, HttpError> {
     let p = patient_or_404(&s, id)?;
-    let runs = s.db.runs_of(id)?;
-    let body = patients::patient(
-        &p,
-        &runs,
-        &s.catalog,
-        &user.0.csrf,
-        &patients::RunForm::default(),
-    );
-    Ok(Html(page(
+    let form = patients::RunForm {
+        values,
+        ..patients::RunForm::default()
+    };
+    Ok(Html(patient_html(&s, &user, &p, &form)?))
+}
+
+/// Patient `p`'s page with the new-run form as `form` holds it.
+fn patient_html(
+    s: &AppState,
+    user: &LoggedIn,
+    p: &Patient,
+    form: &patients::RunForm,
+) -> Result<String, HttpError> {
+    let runs = s.db.runs_of(p.id)?;
+    let body = patients::patient(p, &runs, &s.catalog, &user.0.csrf, form);
+    Ok(page(
         &format!("Patient {}", p.pseudonym),
         Some(&user.0),
         &body,
-    )))
+    ))
+}
+
+/// The preview page of `procedure` (checked) for `p`: planned on a blocking thread, as
+/// planning every strip and checking its reach takes a moment.
+async fn preview_html(
+    user: &LoggedIn,
+    p: &Patient,
+    procedure: crate::catalog::Procedure,
+    form: &patients::RunForm,
+) -> Result<String, HttpError> {
+    let (procedure, plan) = tokio::task::spawn_blocking(move || {
+        let plan = plan_preview(&procedure);
+        (procedure, plan)
+    })
+    .await
+    .map_err(|e| HttpError {
+        status: axum::http::StatusCode::INTERNAL_SERVER_ERROR,
+        message: format!("the preview could not be planned: {e}"),
+    })?;
+    let plan = plan?;
+    Ok(page(
+        &format!("Preview: {}", procedure.title),
+        Some(&user.0),
+        &preview::preview(p, &procedure, &plan, form, &user.0.csrf),
+    ))
+}
+
+async fn preview_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Query(f): Query<Fields>,
+) -> Result<Response, HttpError> {
+    let p = patient_or_404(&s, id)?;
+    match check_form(&s, &p, &f) {
+        Ok(procedure) => {
+            let form = patients::RunForm {
+                values: f,
+                ..patients::RunForm::default()
+            };
+            Ok(Html(preview_html(&user, &p, procedure, &form).await?).into_response())
+        }
+        Err(form) => Ok((
+            axum::http::StatusCode::BAD_REQUEST,
+            Html(patient_html(&s, &user, &p, &form)?),
+        )
+            .into_response()),
+    }
 }
 
 async fn patient_edit(
@@ -243,19 +302,16 @@ async fn run_start(
     let p = patient_or_404(&s, id)?;
     match start_a_run(&s, &user.0, &p, &f)? {
         Ok(run) => Ok(Redirect::to(&format!("/runs/{run}")).into_response()),
-        Err(form) => {
-            let runs = s.db.runs_of(id)?;
-            let body = patients::patient(&p, &runs, &s.catalog, &user.0.csrf, &form);
-            Ok((
-                axum::http::StatusCode::BAD_REQUEST,
-                Html(page(
-                    &format!("Patient {}", p.pseudonym),
-                    Some(&user.0),
-                    &body,
-                )),
-            )
-                .into_response())
-        }
+        Err(Refused::Form(form)) => Ok((
+            axum::http::StatusCode::BAD_REQUEST,
+            Html(patient_html(&s, &user, &p, &form)?),
+        )
+            .into_response()),
+        Err(Refused::Checklist(procedure, form)) => Ok((
+            axum::http::StatusCode::BAD_REQUEST,
+            Html(preview_html(&user, &p, *procedure, &form).await?),
+        )
+            .into_response()),
     }
 }
 

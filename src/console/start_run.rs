@@ -1,8 +1,10 @@
 //! The new-run form: its fields checked against the catalog's ranges (each error beside
-//! its field), the checklist ticked, then the run started and its history row written.
+//! its field) for the preview, the checklist ticked, then the run started and its
+//! history row written.
 
 use std::collections::HashMap;
 
+use crate::catalog::Procedure;
 use crate::console::db::{Patient, Skin, User};
 use crate::console::error::ConsoleError;
 use crate::console::pages::patients::RunForm;
@@ -13,14 +15,18 @@ use crate::output_file::create_new_numbered;
 /// The fields of the form that become parameters.
 const NUMBERS: [&str; 3] = ["strip_length_mm", "gauze_mm", "spacing_mm"];
 
-/// Start a run of the form's procedure on patient `p`: the new run's id, or the form
-/// back with an error beside each field at fault.
-pub fn start(
-    s: &AppState,
-    user: &User,
-    p: &Patient,
-    f: &HashMap<String, String>,
-) -> Result<Result<i64, RunForm>, ConsoleError> {
+/// Why a form did not start a run.
+pub enum Refused {
+    /// A field is wrong: the site and dressing form again, each error beside its field.
+    Form(RunForm),
+    /// The fields are right but the checklist is not all ticked: the preview again, with
+    /// the procedure as checked.
+    Checklist(Box<Procedure>, RunForm),
+}
+
+/// The form's procedure with its parameters (and the patient's skin preset) applied, or
+/// the form back with an error beside each field at fault.
+pub fn check(s: &AppState, p: &Patient, f: &HashMap<String, String>) -> Result<Procedure, RunForm> {
     let mut form = RunForm {
         values: f.clone(),
         errors: HashMap::new(),
@@ -31,7 +37,7 @@ pub fn start(
             "procedure".into(),
             format!("choose a site: '{id}' is not in the catalog"),
         );
-        return Ok(Err(form));
+        return Err(form);
     };
     let mut procedure = procedure.clone();
     let mut params = procedure.parameters;
@@ -73,6 +79,21 @@ pub fn start(
             _ => params = one,
         }
     }
+    if p.skin == Skin::Fragile {
+        params = params.fragile_skin();
+    }
+    if let Err((field, why)) = params.check() {
+        form.errors.entry(field.into()).or_insert(why);
+    }
+    if !form.errors.is_empty() {
+        return Err(form);
+    }
+    procedure.parameters = params;
+    Ok(procedure)
+}
+
+/// What the checklist lacks, in words (none when every item is ticked).
+fn unticked(f: &HashMap<String, String>) -> Option<String> {
     let unticked: Vec<&str> = [
         ("check_pad", "the pad in the gripper"),
         ("check_tape", "the tape on the dispenser"),
@@ -82,22 +103,29 @@ pub fn start(
     .filter(|(k, _)| f.get(*k).map(String::as_str) != Some("on"))
     .map(|(_, what)| what)
     .collect();
-    if !unticked.is_empty() {
-        form.errors.insert(
-            "checklist".into(),
-            format!("tick every item before Start: {}", unticked.join(", ")),
-        );
+    (!unticked.is_empty()).then(|| format!("tick every item before Start: {}", unticked.join(", ")))
+}
+
+/// Start a run of the form's procedure on patient `p`: the new run's id, or why not.
+pub fn start(
+    s: &AppState,
+    user: &User,
+    p: &Patient,
+    f: &HashMap<String, String>,
+) -> Result<Result<i64, Refused>, ConsoleError> {
+    let procedure = match check(s, p, f) {
+        Ok(pr) => pr,
+        Err(form) => return Ok(Err(Refused::Form(form))),
+    };
+    if let Some(why) = unticked(f) {
+        let form = RunForm {
+            values: f.clone(),
+            errors: HashMap::from([("checklist".to_string(), why)]),
+        };
+        return Ok(Err(Refused::Checklist(Box::new(procedure), form)));
     }
-    if p.skin == Skin::Fragile {
-        params = params.fragile_skin();
-    }
-    if let Err((field, why)) = params.check() {
-        form.errors.entry(field.into()).or_insert(why);
-    }
-    if !form.errors.is_empty() {
-        return Ok(Err(form));
-    }
-    procedure.parameters = params;
+    let id = procedure.id.clone();
+    let params = procedure.parameters;
     let json = serde_json::to_string(&params).map_err(crate::Error::from)?;
     let run_id = s.db.start_run(p.id, user.id, &procedure.id, &json)?;
     let wanted = s

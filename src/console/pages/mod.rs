@@ -4,4 +4,5 @@ pub mod layout;
 pub mod live;
 pub mod login;
 pub mod patients;
+pub mod preview;
 pub mod report;

@@ -1,5 +1,6 @@
 //! Patients: the list, one patient's page (notes, skin, history) and the new-run form
-//! (site on a body picture, parameters with per-field errors, the checklist).
+//! (site on a body picture, parameters with per-field errors), which leads to the
+//! preview.
 
 use std::collections::HashMap;
 
@@ -117,7 +118,7 @@ pub fn patient(
             .map_or(String::new(), |p| format!("{}", f(p)))
     };
     b.push_str(&format!(
-        r#"<h2>New redressing</h2><form method="post" action="/patients/{id}/runs" class="card run-form" id="run-form"><input type="hidden" name="csrf" value="{csrf}"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Dressing</legend><label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><fieldset><legend>Before Start</legend><label><input type="checkbox" name="check_pad" id="check_pad" value="on"> Gauze pad in the gripper</label><label><input type="checkbox" name="check_tape" id="check_tape" value="on"> Tape on the dispenser</label><label><input type="checkbox" name="check_patient" id="check_patient" value="on"> Patient positioned and told</label>{ce}</fieldset><button id="start" class="big">Start</button></div></div></form>"#,
+        r#"<h2>New redressing</h2><form method="get" action="/patients/{id}/preview" class="card run-form" id="run-form"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Dressing</legend><label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><button id="preview-plan" class="big">Preview the strips</button></div></div></form>"#,
         id = p.id,
         body = body_picture(catalog, &chosen),
         pe = e("procedure"),
@@ -129,7 +130,6 @@ pub fn patient(
         ge = e("gauze_mm"),
         spacing = v("spacing_mm", &d(|p| p.spacing_mm)),
         spe = e("spacing_mm"),
-        ce = e("checklist"),
     ));
     b.push_str(r#"<h2>History</h2><table id="history"><tr><th>Run</th><th>Started</th><th>By</th><th>Procedure</th><th>Outcome</th></tr>"#);
     for r in runs {

@@ -176,7 +176,8 @@ async fn log_in(c: &Client, s: &Server) {
     wait_text(c, "h1", 10, |t| t == "Patients").await;
 }
 
-/// Add patient `id` and start the leg on them, ticking the checklist.
+/// Add patient `id`, choose the leg, preview its strips and start it, ticking the
+/// checklist.
 async fn start_leg(c: &Client, id: &str, screens: bool) {
     type_into(c, "pseudonym", id).await;
     click(c, Locator::Id("add-patient")).await;
@@ -184,6 +185,33 @@ async fn start_leg(c: &Client, id: &str, screens: bool) {
     click(c, Locator::Css("#body .site[data-site=leg] circle")).await;
     if screens {
         shot(c, "3-patient-and-new-run").await;
+    }
+    click(c, Locator::Id("preview-plan")).await;
+    wait_text(c, "h1", 30, |t| t.starts_with("Preview")).await;
+    // The leg's two parallel strips, drawn from the planner, each with its reach.
+    let strips = c
+        .find_all(Locator::Css("#preview .strip polyline"))
+        .await
+        .expect("strips");
+    assert_eq!(strips.len(), 2, "both planned strips are drawn");
+    for strip in &strips {
+        let points = strip
+            .attr("points")
+            .await
+            .expect("points")
+            .unwrap_or_default();
+        assert!(
+            points.split(' ').count() > 10,
+            "a strip follows the skin: {points}"
+        );
+    }
+    let reach = text(c, "#reach").await;
+    assert!(
+        reach.contains("Strip 1: both arms reach it") && reach.contains("Strip 2"),
+        "{reach}"
+    );
+    if screens {
+        shot(c, "3b-preview").await;
     }
     for b in ["check_pad", "check_tape", "check_patient"] {
         c.find(Locator::Id(b))

@@ -1,7 +1,8 @@
 //! `redress serve` end to end: a server on a free port with its own data folder, driven
 //! over HTTP (`http.rs`: access, CSRF, bad input, a whole run with its gates and a Stop)
-//! and in headless Chromium (`browser.rs`).
+//! and in headless Chromium (`browser.rs`); the preview before Start (`preview.rs`).
 
 mod browser;
 mod http;
+mod preview;
 mod server;
