@@ -81,6 +81,11 @@ impl Blackboard {
         &self.info
     }
 
+    /// Every slot with its value (none while empty), in slot order.
+    pub fn entries(&self) -> impl Iterator<Item = (&SlotInfo, Option<&Value>)> {
+        self.info.iter().zip(self.values.iter().map(Option::as_ref))
+    }
+
     /// Scoped name of a slot.
     pub fn slot_name(&self, slot: SlotId) -> &str {
         &self.info[slot.0 as usize].name

@@ -4,6 +4,7 @@ use std::io::Write;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
+use crate::blackboard::Blackboard;
 use crate::status::{Failure, NodeStatus};
 use crate::tree::NodeId;
 use crate::value::Value;
@@ -46,6 +47,9 @@ pub trait Observer: Send {
         _value: &Value,
     ) {
     }
+    /// A tick (or a halt) of the root ended at tree time `time`, leaving the blackboard
+    /// as `board` holds it: a recorder compares it with what it last saw.
+    fn on_tick_end(&mut self, _time: Duration, _board: &Blackboard) {}
 }
 
 /// Prints transitions and log lines, one per line, to a writer (stderr by default).

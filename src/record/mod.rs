@@ -8,6 +8,7 @@
 //! | `/bt/transitions` | `redress.bt.Transition` | every node status transition: `{time, node, path, name, type, kind, from, to}`; in a State Transitions panel plot `/bt/transitions{path=="…"}.to` |
 //! | `/bt/active` | `redress.bt.Active` | the running leaves, after each tick that changed them: `leaf` (the first) and `leaves`; plot `/bt/active.leaf` for the procedure's timeline |
 //! | `/bt/failures` | `redress.bt.Failure` | every failure that started at a node (a leaf, a decorator that gave up), retried or not: `{time, node, path, name, type, kind, code, message}` |
+//! | `/bt/blackboard` | `redress.bt.Blackboard` | after the first tick every slot that holds a value, then after each tick the slots it changed: `{time, changes: {key: value}}` (scoped keys, e.g. `apply_strip#2/pattern`) |
 //! | `/log` | `foxglove.Log` | the tree's log lines (name = node path, file and line of the node) and the safety envelope's events |
 //! | `/safety` | `redress.SafetyEvent` | each safety envelope event |
 //! | `/ft/wrench` | `redress.Wrench` | the F/T sensor's wrench (sensor frame), every 10 ms |
@@ -35,6 +36,7 @@
 //! second, and its file reads up to there ([`read`]). [`Recorder::finish`], or dropping
 //! the [`Recorder`] (a failure, a panic), writes the footer.
 
+mod blackboard;
 mod error;
 pub mod inspection;
 mod json;
@@ -49,6 +51,7 @@ mod shared;
 pub mod trace;
 mod writer;
 
+pub use blackboard::{BoardChange, board_changes};
 pub use error::RecordError;
 pub(crate) use meta::kind_name;
 pub use meta::{

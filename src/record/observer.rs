@@ -1,9 +1,11 @@
-//! The tree observer of a recording: transitions on `/bt/transitions`, log lines on `/log`.
+//! The tree observer of a recording: transitions on `/bt/transitions`, log lines on `/log`,
+//! the blackboard's changes on `/bt/blackboard`.
 
 use std::time::{Duration, Instant};
 
-use bt_core::{Failure, NodeId, NodeInfo, NodeKind, NodeStatus, Observer, Transition};
+use bt_core::{Blackboard, Failure, NodeId, NodeInfo, NodeKind, NodeStatus, Observer, Transition};
 
+use super::blackboard::BoardLog;
 use super::json;
 use super::meta::kind_name;
 use super::schemas::Topic;
@@ -66,11 +68,16 @@ impl NodeTable {
 pub(crate) struct RecordObserver {
     shared: SharedRef,
     nodes: std::sync::Arc<NodeTable>,
+    board: BoardLog,
 }
 
 impl RecordObserver {
     pub(crate) fn new(shared: SharedRef, nodes: std::sync::Arc<NodeTable>) -> Self {
-        RecordObserver { shared, nodes }
+        RecordObserver {
+            shared,
+            nodes,
+            board: BoardLog::default(),
+        }
     }
 }
 
@@ -133,6 +140,17 @@ impl Observer for RecordObserver {
         self.failure(time, node, path, reason);
         let message = format!("failed: [{}] {}", reason.code, reason.message);
         self.log(time, node, path, 4, &message);
+    }
+
+    fn on_tick_end(&mut self, time: Duration, board: &Blackboard) {
+        let started = Instant::now();
+        let mut guard = lock(&self.shared);
+        let s = &mut *guard;
+        if !s.sink.is_open() {
+            return;
+        }
+        self.board.write(s, time, board);
+        s.cost += started.elapsed();
     }
 }
 

@@ -16,6 +16,8 @@ pub enum Topic {
     Active,
     /// Every failure that started at a node, with its code (`redress.bt.Failure`).
     Failures,
+    /// The blackboard's values that a tick changed, by key (`redress.bt.Blackboard`).
+    Blackboard,
     /// Log lines of the tree and the safety envelope (`foxglove.Log`).
     Log,
     /// Safety envelope events (`redress.SafetyEvent`).
@@ -46,10 +48,11 @@ pub enum Topic {
 
 impl Topic {
     /// Every channel, in the order they are added to a file.
-    pub const ALL: [Topic; 16] = [
+    pub const ALL: [Topic; 17] = [
         Topic::Transitions,
         Topic::Active,
         Topic::Failures,
+        Topic::Blackboard,
         Topic::Log,
         Topic::Safety,
         Topic::Wrench,
@@ -71,6 +74,7 @@ impl Topic {
             Topic::Transitions => "/bt/transitions",
             Topic::Active => "/bt/active",
             Topic::Failures => "/bt/failures",
+            Topic::Blackboard => "/bt/blackboard",
             Topic::Log => "/log",
             Topic::Safety => "/safety",
             Topic::Wrench => "/ft/wrench",
@@ -93,6 +97,7 @@ impl Topic {
             Topic::Transitions => "redress.bt.Transition",
             Topic::Active => "redress.bt.Active",
             Topic::Failures => "redress.bt.Failure",
+            Topic::Blackboard => "redress.bt.Blackboard",
             Topic::Log => "foxglove.Log",
             Topic::Safety => "redress.SafetyEvent",
             Topic::Wrench => "redress.Wrench",
@@ -204,6 +209,17 @@ impl Topic {
             | Topic::SceneTapes
             | Topic::SceneGauze
             | Topic::SceneEdge => scene_update(),
+            Topic::Blackboard => object(
+                "redress.bt.Blackboard",
+                "The blackboard slots a tick changed (the first message: every slot that holds a value)",
+                json!({
+                    "time": num("Robot time, s"),
+                    "changes": {
+                        "type": "object",
+                        "description": "Scoped key (`strips`, `apply_strip#2/pattern`) → its new value (null: emptied)",
+                    },
+                }),
+            ),
             Topic::Summary => object(
                 "redress.RunSummary",
                 "How the run ended: the report `redress run` prints",

@@ -300,6 +300,49 @@ fn placed_tape_and_gauze_are_drawn_as_they_lie() {
 }
 
 #[test]
+fn the_blackboard_channel_holds_the_board_once_then_each_change_by_key() {
+    let d = dir();
+    let path = d.path().join("touch.mcap");
+    record(&path, 0);
+    let rec = read_ok(&path);
+    let changes = redress::record::board_changes("touch.mcap", &rec).expect("reads");
+    assert!(
+        changes.len() >= 2,
+        "the first board, then changes: {changes:?}"
+    );
+    let keys = |c: &redress::record::BoardChange| -> Vec<String> {
+        c.changes.iter().map(|(k, _)| k.clone()).collect()
+    };
+    // ScanWound writes the wound and the point above it, MoveTo whether it touched.
+    let all: Vec<String> = changes.iter().flat_map(keys).collect();
+    for key in ["wound", "above", "touched"] {
+        assert!(all.iter().any(|k| k == key), "no {key} in {all:?}");
+    }
+    let wound = changes
+        .iter()
+        .find_map(|c| c.changes.iter().find(|(k, _)| k == "wound"))
+        .map(|(_, v)| v.clone())
+        .expect("the wound");
+    assert_eq!(wound.as_array().map(Vec::len), Some(3), "{wound}");
+    // Changes only: no key is written twice with the same value in a row.
+    let mut last = std::collections::BTreeMap::new();
+    for c in &changes {
+        for (k, v) in &c.changes {
+            assert_ne!(
+                last.insert(k.clone(), v.clone()).as_ref(),
+                Some(v),
+                "{k} rewritten"
+            );
+        }
+    }
+    let times: Vec<u64> = changes.iter().map(|c| c.time_ns).collect();
+    assert!(
+        times.windows(2).all(|w| w[0] < w[1]),
+        "one message per tick: {times:?}"
+    );
+}
+
+#[test]
 fn two_runs_with_one_seed_record_identical_messages() {
     let d = dir();
     let (a, b, c) = (

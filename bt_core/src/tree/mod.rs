@@ -234,6 +234,7 @@ impl<W: ?Sized> Tree<W> {
             // The root has no parent to reset it; it is ready to run again from scratch.
             self.set_status(0, NodeStatus::Idle);
         }
+        self.tick_ended();
         s
     }
 
@@ -241,6 +242,13 @@ impl<W: ?Sized> Tree<W> {
     pub fn halt(&mut self, world: &mut W) {
         self.now = self.clock.now();
         self.halt_node(0, world);
+        self.tick_ended();
+    }
+
+    fn tick_ended(&mut self) {
+        for o in &mut self.observers {
+            o.on_tick_end(self.now, &self.bb);
+        }
     }
 
     #[inline]
