@@ -11,6 +11,10 @@ pub fn get(name: &str) -> Option<(&'static str, &'static str)> {
             "text/javascript; charset=utf-8",
             include_str!("assets/live.js"),
         )),
+        "designer.js" => Some((
+            "text/javascript; charset=utf-8",
+            include_str!("assets/designer.js"),
+        )),
         _ => None,
     }
 }

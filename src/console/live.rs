@@ -2,13 +2,14 @@
 //! as the run goes, that every browser watching receives (so two browsers see the same
 //! state), kept after the run ends until the server stops.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
 use serde::Serialize;
 use tokio::sync::watch;
 
+use crate::console::designer::DrawNode;
 use crate::console::error::HttpError;
 use crate::console::operator::{ConsoleOperator, Pending};
 
@@ -50,6 +51,10 @@ pub struct Snapshot {
     pub question: Option<Pending>,
     /// How it ended, in words (when finished).
     pub outcome: Option<String>,
+    /// A state letter per node, by node id, for the designer view (`designer`).
+    pub nodes: String,
+    /// The blackboard for the designer view: key → (value, s after the start written).
+    pub board: BTreeMap<String, (String, f64)>,
 }
 
 /// One run in progress (or just ended).
@@ -60,6 +65,8 @@ pub struct LiveRun {
     pub operator: Arc<ConsoleOperator>,
     /// Set by Stop.
     pub stop: Arc<AtomicBool>,
+    /// The tree's nodes, for the designer view.
+    pub tree: Vec<DrawNode>,
 }
 
 /// The runs of this server, by run id.

@@ -4,6 +4,7 @@
 //! - [`db`]: users, sessions, patients, runs, the audit log, with migrations.
 //! - [`auth`]: Argon2id passwords, session cookies, CSRF tokens.
 //! - [`routes`]: the pages and forms; [`pages`]: their HTML.
+//! - [`designer`]: the tree coloured by node state, live or replayed, with the board.
 //! - [`preview`]: each planned strip on the site's skin and whether the arms reach it.
 //! - [`runner`]: a run on its own thread, its live [`live::Snapshot`] for every browser,
 //!   its gates answered by the [`operator::ConsoleOperator`], Stop as a safe abort.
@@ -11,6 +12,7 @@
 mod assets;
 pub mod auth;
 pub mod db;
+pub mod designer;
 pub mod error;
 pub mod live;
 pub mod operator;
@@ -60,6 +62,7 @@ pub fn state(config: &Config) -> Result<state::AppState, ConsoleError> {
         hub: live::Hub::default(),
         data: config.data.clone(),
         speed: config.speed,
+        replays: state::Replays::default(),
     })
 }
 

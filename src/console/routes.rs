@@ -18,7 +18,7 @@ use crate::console::assets::get as asset_named;
 use crate::console::auth::{self, LoggedIn};
 use crate::console::db::{Patient, RunRow, Skin};
 use crate::console::error::HttpError;
-use crate::console::pages::{layout::page, live, login, patients, preview, report};
+use crate::console::pages::{designer, layout::page, live, login, patients, preview, report};
 use crate::console::plain_report::PlainReport;
 use crate::console::preview::preview as plan_preview;
 use crate::console::start_run::{Refused, check as check_form, start as start_a_run};
@@ -42,6 +42,7 @@ pub fn router(state: AppState) -> Router {
         .route("/patients/{id}/runs", post(run_start))
         .route("/runs/{id}", get(run_page))
         .route("/runs/{id}/report", get(report_page))
+        .route("/runs/{id}/designer", get(designer_page))
         .route("/runs/{id}/confirm", post(run_confirm))
         .route("/runs/{id}/stop", post(run_stop))
         .route("/api/runs/{id}/events", get(run_events))
@@ -330,6 +331,60 @@ async fn run_page(
         .into_response());
     }
     Ok(Redirect::to(&format!("/runs/{id}/report")).into_response())
+}
+
+async fn designer_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Query(q): Query<Fields>,
+) -> Result<Html<String>, HttpError> {
+    let run = run_or_404(&s, id)?;
+    let t = match q.get("t").map(|v| v.trim()) {
+        None | Some("") => None,
+        Some(v) => Some(
+            v.parse::<f64>()
+                .ok()
+                .filter(|t| t.is_finite() && *t >= 0.0)
+                .ok_or_else(|| {
+                    HttpError::bad(format!(
+                        "t must be a time in seconds from the run's start (0 or more), found '{v}'"
+                    ))
+                })?,
+        ),
+    };
+    let title = format!("Designer view of run {id}: {}", run.procedure);
+    if let Some(live) = s.hub.get(id)
+        && t.is_none()
+    {
+        let snap = live.tx.borrow().clone();
+        if snap.state != "finished" {
+            let body = designer::live(id, &live.tree, &snap.nodes, &snap.board);
+            return Ok(Html(page(&title, Some(&user.0), &body)));
+        }
+    }
+    let path = run.recording.clone().ok_or_else(|| {
+        HttpError::not_found(format!(
+            "a recording of run {id} (it is still running, or it ended without one)"
+        ))
+    })?;
+    let replays = s.replays.clone();
+    let replay = tokio::task::spawn_blocking(move || replays.get(id, std::path::Path::new(&path)))
+        .await
+        .map_err(|e| HttpError {
+            status: axum::http::StatusCode::INTERNAL_SERVER_ERROR,
+            message: format!("the recording could not be read: {e}"),
+        })??;
+    let end = replay.duration_s();
+    let t = t.unwrap_or(end);
+    if t > end + 1e-6 {
+        return Err(HttpError::bad(format!(
+            "t must be within the run: 0–{end:.2} s, found {t}"
+        )));
+    }
+    let moment = replay.at(t);
+    let body = designer::replay(id, &replay, t, &moment);
+    Ok(Html(page(&title, Some(&user.0), &body)))
 }
 
 async fn report_page(

@@ -6,16 +6,19 @@ use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-use bt_core::{NodeId, NodeInfo, NodeKind, NodeStatus, Observer, Transition};
+use bt_core::{Blackboard, NodeId, NodeInfo, NodeKind, NodeStatus, Observer, Transition, Value};
 use tokio::sync::watch;
 
 use crate::catalog::Procedure;
 use crate::console::db::Db;
+use crate::console::designer::draw::short;
+use crate::console::designer::{DrawNode, next_state};
 use crate::console::error::ConsoleError;
 use crate::console::live::{LiveRun, LiveStep, Snapshot};
 use crate::console::operator::ConsoleOperator;
 use crate::console::plain_report::plain;
 use crate::console::words::{activity, step_name};
+use crate::record::same_value;
 use crate::run::{Recording, Run, Settings, World, procedure_tree};
 
 /// Points kept per plot (one per 100 ms of robot time: the last minute).
@@ -49,11 +52,15 @@ fn steps_of(nodes: &[NodeInfo]) -> Vec<Option<usize>> {
     index
 }
 
-/// Keeps the snapshot's steps, activity and log up to date.
+/// Keeps the snapshot's steps, activity, log, node states and board up to date.
 struct LiveObserver {
     snap: Arc<Mutex<Snapshot>>,
     step_of: Vec<Option<usize>>,
     leaf: Vec<bool>,
+    /// The board's values last put in the snapshot, by slot.
+    board: Vec<Option<Value>>,
+    /// Tree time of the first tick.
+    start: Option<Duration>,
 }
 
 impl Observer for LiveObserver {
@@ -72,6 +79,29 @@ impl Observer for LiveObserver {
         }
         if self.leaf.get(t.node.index()) == Some(&true) && t.to == NodeStatus::Running {
             s.activity = activity(t.node_type).to_owned();
+        }
+        let mut states = std::mem::take(&mut s.nodes).into_bytes();
+        if let Some(c) = states.get_mut(t.node.index()) {
+            *c = next_state(*c, t.from, t.to);
+        }
+        s.nodes = String::from_utf8(states).unwrap_or_default();
+    }
+    fn on_tick_end(&mut self, time: Duration, board: &Blackboard) {
+        let start = *self.start.get_or_insert(time);
+        let at = time.saturating_sub(start).as_secs_f64();
+        self.board.resize(board.slots().len(), None);
+        let mut s = lock(&self.snap);
+        for ((info, now), last) in board.entries().zip(&mut self.board) {
+            let now = now.cloned();
+            if same_value(&now, last) {
+                continue;
+            }
+            let text = now
+                .as_ref()
+                .and_then(|v| serde_json::to_value(v).ok())
+                .map_or_else(|| "(empty)".to_string(), |v| short(&v));
+            s.board.insert(info.name.clone(), (text, at));
+            *last = now;
         }
     }
     fn on_log(&mut self, time: Duration, _node: NodeId, _path: &str, message: &str) {
@@ -131,6 +161,7 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         activity: "Starting".into(),
         force_limit_n: force_limit,
         skin_limit_n: skin_limit,
+        nodes: "i".repeat(nodes.len()),
         ..Snapshot::default()
     };
     let (tx, _) = watch::channel(first.clone());
@@ -140,6 +171,15 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         tx,
         operator: operator.clone(),
         stop: stop.clone(),
+        tree: nodes
+            .iter()
+            .map(|n| DrawNode {
+                label: n.name.clone().unwrap_or_else(|| n.type_name.clone()),
+                type_name: n.type_name.clone(),
+                parent: n.parent.map(|p| p.index()),
+                children: n.children.iter().map(|c| c.index()).collect(),
+            })
+            .collect(),
     });
     let snap = Arc::new(Mutex::new(first));
     loaded.tree.add_observer(Box::new(LiveObserver {
@@ -149,6 +189,8 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
             .iter()
             .map(|n| matches!(n.kind, NodeKind::Action | NodeKind::Condition))
             .collect(),
+        board: Vec::new(),
+        start: None,
     }));
     let hook_live = live.clone();
     let hook_snap = snap.clone();

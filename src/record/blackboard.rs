@@ -21,7 +21,7 @@ pub(crate) struct BoardLog {
 }
 
 /// The same value, bit for bit (a NaN equals itself; custom values by identity).
-fn same(a: &Option<Value>, b: &Option<Value>) -> bool {
+pub(crate) fn same(a: &Option<Value>, b: &Option<Value>) -> bool {
     match (a, b) {
         (None, None) => true,
         (Some(Value::Float(x)), Some(Value::Float(y))) => x.to_bits() == y.to_bits(),

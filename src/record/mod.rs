@@ -51,6 +51,7 @@ mod shared;
 pub mod trace;
 mod writer;
 
+pub(crate) use blackboard::same as same_value;
 pub use blackboard::{BoardChange, board_changes};
 pub use error::RecordError;
 pub(crate) use meta::kind_name;

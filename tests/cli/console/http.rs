@@ -2,7 +2,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::server::{Server, csrf, login, request};
+use super::server::{Server, csrf, events, login, request};
 
 #[test]
 fn pages_and_events_need_a_login_and_posts_need_the_csrf_token() {
@@ -89,33 +89,6 @@ fn bad_input_gets_a_clear_4xx_and_never_a_crash() {
         request(&s.addr, "GET", "/patients", Some(&cookie), None).status,
         200
     );
-}
-
-/// The snapshots the run's event stream sends in 0.7 s (the first one at once).
-fn events(addr: &str, cookie: &str, run: u32) -> Vec<serde_json::Value> {
-    use std::io::{BufRead, BufReader, Write};
-    let mut st = std::net::TcpStream::connect(addr).expect("connects");
-    st.set_read_timeout(Some(Duration::from_millis(700)))
-        .expect("timeout");
-    write!(
-        st,
-        "GET /api/runs/{run}/events HTTP/1.1\r\nHost: {addr}\r\nCookie: {cookie}\r\n\r\n"
-    )
-    .expect("writes");
-    let mut out = Vec::new();
-    let since = Instant::now();
-    for line in BufReader::new(st).lines() {
-        let Ok(line) = line else { break };
-        if since.elapsed() > Duration::from_millis(700) {
-            break;
-        }
-        if let Some(d) = line.strip_prefix("data: ")
-            && let Ok(v) = serde_json::from_str(d)
-        {
-            out.push(v);
-        }
-    }
-    out
 }
 
 #[test]

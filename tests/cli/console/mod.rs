@@ -3,6 +3,7 @@
 //! and in headless Chromium (`browser.rs`); the preview before Start (`preview.rs`).
 
 mod browser;
+mod designer;
 mod http;
 mod preview;
 mod server;

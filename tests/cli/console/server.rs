@@ -4,6 +4,7 @@
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
 
 pub const USER: &str = "ana";
 pub const PASSWORD: &str = "correct-horse-7";
@@ -161,4 +162,55 @@ pub fn csrf(page: &str) -> String {
         .and_then(|r| r.split('"').next())
         .expect("a csrf token")
         .to_owned()
+}
+
+/// The snapshots the run's event stream sends in 0.7 s (the first one at once).
+pub fn events(addr: &str, cookie: &str, run: u32) -> Vec<serde_json::Value> {
+    use std::io::{BufRead, BufReader, Write};
+    let mut st = std::net::TcpStream::connect(addr).expect("connects");
+    st.set_read_timeout(Some(Duration::from_millis(700)))
+        .expect("timeout");
+    write!(
+        st,
+        "GET /api/runs/{run}/events HTTP/1.1\r\nHost: {addr}\r\nCookie: {cookie}\r\n\r\n"
+    )
+    .expect("writes");
+    let mut out = Vec::new();
+    let since = Instant::now();
+    for line in BufReader::new(st).lines() {
+        let Ok(line) = line else { break };
+        if since.elapsed() > Duration::from_millis(700) {
+            break;
+        }
+        if let Some(d) = line.strip_prefix("data: ")
+            && let Ok(v) = serde_json::from_str(d)
+        {
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// Approve each gate of run `run` as it comes (`gates` of them), over HTTP.
+pub fn approve_gates(addr: &str, cookie: &str, token: &str, run: u32, gates: usize) {
+    for _ in 0..gates {
+        let deadline = Instant::now() + Duration::from_secs(120);
+        let ticket = loop {
+            if let Some(t) = events(addr, cookie, run)
+                .last()
+                .and_then(|e| e["question"]["ticket"].as_u64())
+            {
+                break t;
+            }
+            assert!(Instant::now() < deadline, "no gate of run {run} came");
+        };
+        let a = request(
+            addr,
+            "POST",
+            &format!("/runs/{run}/confirm"),
+            Some(cookie),
+            Some(&format!("csrf={token}&ticket={ticket}&answer=approve")),
+        );
+        assert_eq!(a.status, 204, "{}", a.body);
+    }
 }
