@@ -2,13 +2,15 @@
 //! its pages and script embedded, keeping its records in SQLite under the data folder.
 //!
 //! - [`db`]: users, sessions, patients, runs, the audit log, with migrations.
-//! - [`auth`]: Argon2id passwords, session cookies, CSRF tokens.
+//! - [`auth`]: Argon2id passwords, session cookies, CSRF tokens; [`access`]: what each
+//!   role may do.
 //! - [`routes`]: the pages and forms; [`pages`]: their HTML.
 //! - [`designer`]: the tree coloured by node state, live or replayed, with the board.
 //! - [`preview`]: each planned strip on the site's skin and whether the arms reach it.
 //! - [`runner`]: a run on its own thread, its live [`live::Snapshot`] for every browser,
 //!   its gates answered by the [`operator::ConsoleOperator`], Stop as a safe abort.
 
+pub mod access;
 mod assets;
 pub mod auth;
 pub mod db;

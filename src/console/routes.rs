@@ -14,11 +14,14 @@ use axum::routing::{get, post};
 use bt_core::Answer;
 use futures_util::stream::Stream;
 
+use crate::console::access::{Action, allow as role_allows, may};
 use crate::console::assets::get as asset_named;
 use crate::console::auth::{self, LoggedIn};
 use crate::console::db::{Patient, RunRow, Skin};
 use crate::console::error::HttpError;
-use crate::console::pages::{designer, layout::page, live, login, patients, preview, report};
+use crate::console::pages::{
+    audit, designer, layout::page, live, login, patients, preview, report,
+};
 use crate::console::plain_report::PlainReport;
 use crate::console::preview::preview as plan_preview;
 use crate::console::start_run::{Refused, check as check_form, start as start_a_run};
@@ -46,6 +49,7 @@ pub fn router(state: AppState) -> Router {
         .route("/runs/{id}/confirm", post(run_confirm))
         .route("/runs/{id}/stop", post(run_stop))
         .route("/api/runs/{id}/events", get(run_events))
+        .route("/audit", get(audit_page))
         .route("/assets/{name}", get(asset))
         .fallback(|| async { HttpError::not_found("page") })
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
@@ -68,6 +72,13 @@ fn patient_or_404(s: &AppState, id: i64) -> Result<Patient, HttpError> {
 fn run_or_404(s: &AppState, id: i64) -> Result<RunRow, HttpError> {
     s.db.run(id)?
         .ok_or_else(|| HttpError::not_found(format!("run {id}")))
+}
+
+/// `user` may do `action`, or a 403 page in plain words (the refusal audited).
+fn allow(s: &AppState, user: &LoggedIn, action: Action) -> Result<(), HttpError> {
+    role_allows(&user.0, action).inspect_err(|e| {
+        let _ = s.db.audit(Some(&user.0.name), "denied", &e.message);
+    })
 }
 
 fn csrf(user: &LoggedIn, f: &Fields) -> Result<(), HttpError> {
@@ -134,6 +145,7 @@ async fn patients_page(
     State(s): State<AppState>,
     user: LoggedIn,
 ) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let list = s.db.patients()?;
     Ok(Html(page(
         "Patients",
@@ -148,6 +160,7 @@ async fn patients_post(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::EditPatients)?;
     let pseudonym = field(&f, "pseudonym")?.trim();
     let notes = f.get("notes").map_or("", String::as_str);
     let skin = Skin::parse(field(&f, "skin")?)
@@ -197,6 +210,7 @@ async fn patient_page(
     Path(id): Path<i64>,
     Query(values): Query<Fields>,
 ) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let p = patient_or_404(&s, id)?;
     let form = patients::RunForm {
         values,
@@ -213,7 +227,7 @@ fn patient_html(
     form: &patients::RunForm,
 ) -> Result<String, HttpError> {
     let runs = s.db.runs_of(p.id)?;
-    let body = patients::patient(p, &runs, &s.catalog, &user.0.csrf, form);
+    let body = patients::patient(p, &runs, &s.catalog, &user.0, form);
     Ok(page(
         &format!("Patient {}", p.pseudonym),
         Some(&user.0),
@@ -252,6 +266,7 @@ async fn preview_page(
     Path(id): Path<i64>,
     Query(f): Query<Fields>,
 ) -> Result<Response, HttpError> {
+    allow(&s, &user, Action::RunProcedures)?;
     let p = patient_or_404(&s, id)?;
     match check_form(&s, &p, &f) {
         Ok(procedure) => {
@@ -276,6 +291,7 @@ async fn patient_edit(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::EditPatients)?;
     let notes = f.get("notes").map_or("", String::as_str);
     if notes.len() > 2000 {
         return Err(HttpError::bad("notes are at most 2000 characters"));
@@ -300,6 +316,7 @@ async fn run_start(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::RunProcedures)?;
     let p = patient_or_404(&s, id)?;
     match start_a_run(&s, &user.0, &p, &f)? {
         Ok(run) => Ok(Redirect::to(&format!("/runs/{run}")).into_response()),
@@ -316,17 +333,34 @@ async fn run_start(
     }
 }
 
+/// A link to run `id`'s designer view, for those who may open it.
+fn designer_link(user: &LoggedIn, id: i64) -> String {
+    if may(user.0.role, Action::Design) {
+        format!(
+            r#"<p class="noprint"><a href="/runs/{id}/designer" id="designer-link">Designer view: the tree and its blackboard</a></p>"#
+        )
+    } else {
+        String::new()
+    }
+}
+
+/// The live page of run `id`, with the designer link for those who may.
+fn live_body(user: &LoggedIn, id: i64) -> String {
+    format!("{}{}", live::live(id), designer_link(user, id))
+}
+
 async fn run_page(
     State(s): State<AppState>,
     user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Response, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let run = run_or_404(&s, id)?;
     if s.hub.get(id).is_some() {
         return Ok(Html(page(
             &format!("Run {id}: {}", run.procedure),
             Some(&user.0),
-            &live::live(id),
+            &live_body(&user, id),
         ))
         .into_response());
     }
@@ -339,6 +373,7 @@ async fn designer_page(
     Path(id): Path<i64>,
     Query(q): Query<Fields>,
 ) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::Design)?;
     let run = run_or_404(&s, id)?;
     let t = match q.get("t").map(|v| v.trim()) {
         None | Some("") => None,
@@ -387,11 +422,51 @@ async fn designer_page(
     Ok(Html(page(&title, Some(&user.0), &body)))
 }
 
+async fn audit_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Query(q): Query<Fields>,
+) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::Audit)?;
+    let total = s.db.audit_count()?;
+    let pages = total.div_ceil(u64::from(audit::PER_PAGE)).max(1);
+    let page = match q.get("page").map(|v| v.trim()) {
+        None | Some("") => 1,
+        Some(v) => v.parse::<u64>().ok().filter(|p| *p >= 1).ok_or_else(|| {
+            HttpError::bad(format!("page must be a whole number from 1, found '{v}'"))
+        })?,
+    };
+    if page > pages {
+        return Err(HttpError::not_found(format!(
+            "page {page} of the audit log (it has {pages})"
+        )));
+    }
+    let rows =
+        s.db.audit_page((page - 1) * u64::from(audit::PER_PAGE), audit::PER_PAGE)?;
+    Ok(Html(page_html(&user, total, page, pages, &rows)))
+}
+
+/// The audit page's HTML.
+fn page_html(
+    user: &LoggedIn,
+    total: u64,
+    page: u64,
+    pages: u64,
+    rows: &[crate::console::db::AuditRow],
+) -> String {
+    self::page(
+        "Audit log",
+        Some(&user.0),
+        &audit::audit(rows, page, pages, total),
+    )
+}
+
 async fn report_page(
     State(s): State<AppState>,
     user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let run = run_or_404(&s, id)?;
     let patient =
         s.db.patient(run.patient_id)?
@@ -404,7 +479,11 @@ async fn report_page(
     Ok(Html(page(
         &format!("Report of run {id}"),
         Some(&user.0),
-        &report::report(&run, &patient, r.as_ref()),
+        &format!(
+            "{}{}",
+            report::report(&run, &patient, r.as_ref()),
+            designer_link(&user, id)
+        ),
     )))
 }
 
@@ -415,6 +494,7 @@ async fn run_confirm(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::RunProcedures)?;
     let live = s.hub.running(id)?;
     let ticket: u64 = field(&f, "ticket")?
         .parse()
@@ -462,6 +542,7 @@ async fn run_stop(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::Stop)?;
     let live = s.hub.running(id)?;
     live.stop.store(true, Ordering::Relaxed);
     s.db.audit(Some(&user.0.name), "stop", &format!("run {id}"))?;
@@ -470,9 +551,10 @@ async fn run_stop(
 
 async fn run_events(
     State(s): State<AppState>,
-    _user: LoggedIn,
+    user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let live = s.hub.running(id)?;
     let rx = live.tx.subscribe();
     // The current snapshot first, then each new one; a slow browser skips to the latest.

@@ -37,12 +37,28 @@ impl Db {
 
     /// The latest `n` audited actions, newest first.
     pub fn audit_log(&self, n: u32) -> Result<Vec<AuditRow>, ConsoleError> {
+        self.audit_page(0, n)
+    }
+
+    /// How many actions the log holds.
+    pub fn audit_count(&self) -> Result<u64, ConsoleError> {
+        self.conn()
+            .query_row("SELECT COUNT(*) FROM audit", [], |r| r.get::<_, i64>(0))
+            .map(|n| n.max(0) as u64)
+            .map_err(sql)
+    }
+
+    /// `n` audited actions, newest first, after skipping the `skip` newest.
+    pub fn audit_page(&self, skip: u64, n: u32) -> Result<Vec<AuditRow>, ConsoleError> {
         let c = self.conn();
         let mut st = c
-            .prepare("SELECT at, user_name, action, detail FROM audit ORDER BY id DESC LIMIT ?1")
+            .prepare(
+                "SELECT at, user_name, action, detail FROM audit ORDER BY id DESC LIMIT ?1 OFFSET ?2",
+            )
             .map_err(sql)?;
+        let skip = i64::try_from(skip).unwrap_or(i64::MAX);
         let rows = st
-            .query_map([n], |r| {
+            .query_map(params![n, skip], |r| {
                 Ok(AuditRow {
                     at: r.get(0)?,
                     user: r.get(1)?,

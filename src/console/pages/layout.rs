@@ -1,5 +1,6 @@
 //! The frame every page shares, and HTML escaping.
 
+use crate::console::access::{Action, may};
 use crate::console::db::User;
 
 /// Escape text for HTML.
@@ -23,7 +24,12 @@ pub fn page(title: &str, user: Option<&User>, body: &str) -> String {
     let (who, csrf) = match user {
         Some(u) => (
             format!(
-                r#"<span class="who">{} ({})</span><form method="post" action="/logout" class="inline"><input type="hidden" name="csrf" value="{}"><button>Log out</button></form>"#,
+                r#"{}<span class="who">{} ({})</span><form method="post" action="/logout" class="inline"><input type="hidden" name="csrf" value="{}"><button>Log out</button></form>"#,
+                if may(u.role, Action::Audit) {
+                    r#"<a href="/audit" id="audit-link">Audit log</a>"#
+                } else {
+                    ""
+                },
                 esc(&u.name),
                 u.role.as_str(),
                 esc(&u.csrf)

@@ -1,5 +1,6 @@
 //! The console's pages, as HTML strings (no template engine: a few small pages).
 
+pub mod audit;
 pub mod designer;
 pub mod layout;
 pub mod live;

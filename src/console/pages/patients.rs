@@ -6,7 +6,8 @@ use std::collections::HashMap;
 
 use super::layout::esc;
 use crate::catalog::Catalog;
-use crate::console::db::{Patient, RunRow, Skin};
+use crate::console::access::{Action, may};
+use crate::console::db::{Patient, RunRow, Skin, User};
 
 /// The list and the form that adds a patient.
 pub fn list(patients: &[Patient], csrf: &str, error: Option<&str>) -> String {
@@ -76,18 +77,27 @@ pub fn patient(
     p: &Patient,
     runs: &[RunRow],
     catalog: &Catalog,
-    csrf: &str,
+    user: &User,
     form: &RunForm,
 ) -> String {
-    let csrf = esc(csrf);
+    let csrf = esc(&user.csrf);
     let checked = |s: Skin| if p.skin == s { " checked" } else { "" };
-    let mut b = format!(
+    let mut b = String::new();
+    if !may(user.role, Action::EditPatients) {
+        b.push_str(&format!(
+            r#"<p class="card">Notes: {} · skin: {}</p>"#,
+            esc(&p.notes),
+            p.skin.as_str()
+        ));
+    } else {
+        b.push_str(&format!(
         r#"<form method="post" action="/patients/{id}" class="card"><input type="hidden" name="csrf" value="{csrf}"><label>Notes <textarea name="notes" maxlength="2000">{notes}</textarea></label><fieldset><legend>Skin</legend><label><input type="radio" name="skin" value="normal"{n}> normal</label><label><input type="radio" name="skin" value="fragile"{f}> fragile</label></fieldset><button>Save</button></form>"#,
         id = p.id,
         notes = esc(&p.notes),
         n = checked(Skin::Normal),
         f = checked(Skin::Fragile),
-    );
+        ));
+    }
     let v = |k: &str, d: &str| esc(form.values.get(k).map_or(d, String::as_str));
     let e = |k: &str| {
         form.errors.get(k).map_or(String::new(), |m| {
@@ -117,7 +127,8 @@ pub fn patient(
             .as_ref()
             .map_or(String::new(), |p| format!("{}", f(p)))
     };
-    b.push_str(&format!(
+    if may(user.role, Action::RunProcedures) {
+        b.push_str(&format!(
         r#"<h2>New redressing</h2><form method="get" action="/patients/{id}/preview" class="card run-form" id="run-form"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Dressing</legend><label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><button id="preview-plan" class="big">Preview the strips</button></div></div></form>"#,
         id = p.id,
         body = body_picture(catalog, &chosen),
@@ -131,10 +142,17 @@ pub fn patient(
         spacing = v("spacing_mm", &d(|p| p.spacing_mm)),
         spe = e("spacing_mm"),
     ));
+    }
+    let design = may(user.role, Action::Design);
     b.push_str(r#"<h2>History</h2><table id="history"><tr><th>Run</th><th>Started</th><th>By</th><th>Procedure</th><th>Outcome</th></tr>"#);
     for r in runs {
         b.push_str(&format!(
-            r#"<tr><td><a href="/runs/{id}">{id}</a></td><td class="date" data-t="{t}">{t}</td><td>{by}</td><td>{pr}</td><td>{o}</td></tr>"#,
+            r#"<tr><td><a href="/runs/{id}">{id}</a>{d}</td><td class="date" data-t="{t}">{t}</td><td>{by}</td><td>{pr}</td><td>{o}</td></tr>"#,
+            d = if design {
+                format!(r#" · <a href="/runs/{}/designer" class="designer-link">tree</a>"#, r.id)
+            } else {
+                String::new()
+            },
             id = r.id,
             t = r.started_at,
             by = esc(&r.operator),

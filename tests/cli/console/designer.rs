@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::server::{Server, approve_gates, csrf, events, login, request};
+use super::server::{Server, USER, approve_gates, csrf, events, login, login_as, request};
 
 /// How many nodes of `page` are drawn in state `c`.
 fn drawn(page: &str, c: char) -> usize {
@@ -12,8 +12,9 @@ fn drawn(page: &str, c: char) -> usize {
 
 #[test]
 fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_board() {
-    let s = Server::start("400");
+    let s = Server::with_users("400", &[(USER, "clinician"), ("dan", "designer")]);
     let cookie = login(&s.addr);
+    let dan = login_as(&s.addr, "dan");
     let token = csrf(&request(&s.addr, "GET", "/patients", Some(&cookie), None).body);
     request(
         &s.addr,
@@ -35,7 +36,7 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
     // Live: the tree with the running nodes, and the script that follows the run.
     let deadline = Instant::now() + Duration::from_secs(60);
     loop {
-        let live = request(&s.addr, "GET", "/runs/1/designer", Some(&cookie), None);
+        let live = request(&s.addr, "GET", "/runs/1/designer", Some(&dan), None);
         assert_eq!(live.status, 200, "{}", live.body);
         assert!(live.body.contains(r#"<div id="designer""#), "the live view");
         if drawn(&live.body, 'R') > 0 {
@@ -44,7 +45,7 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
         assert!(Instant::now() < deadline, "no node ever ran: {}", live.body);
         std::thread::sleep(Duration::from_millis(200));
     }
-    let snap = events(&s.addr, &cookie, 1);
+    let snap = events(&s.addr, &dan, 1);
     let last = snap.last().expect("a snapshot");
     assert!(
         last["nodes"].as_str().is_some_and(|n| n.contains('R')),
@@ -60,7 +61,7 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
         std::thread::sleep(Duration::from_millis(300));
     }
     // Replayed at its end: every step succeeded, and the board holds what the tree wrote.
-    let end = request(&s.addr, "GET", "/runs/1/designer", Some(&cookie), None);
+    let end = request(&s.addr, "GET", "/runs/1/designer", Some(&dan), None);
     assert_eq!(end.status, 200, "{}", end.body);
     assert!(end.body.contains(r#"id="t-slider""#), "the time slider");
     assert!(drawn(&end.body, 's') > 10, "succeeded nodes drawn");
@@ -77,7 +78,7 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
         );
     }
     // At the start nothing has run yet and no strip is covered.
-    let start = request(&s.addr, "GET", "/runs/1/designer?t=0", Some(&cookie), None);
+    let start = request(&s.addr, "GET", "/runs/1/designer?t=0", Some(&dan), None);
     assert_eq!(start.status, 200, "{}", start.body);
     assert!(drawn(&start.body, 'i') > drawn(&end.body, 'i'));
     assert!(!start.body.contains(r#"data-key="coverage_1""#));
@@ -86,7 +87,7 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
         "the parameters from the start"
     );
     // Between: something runs.
-    let mid = request(&s.addr, "GET", "/runs/1/designer?t=30", Some(&cookie), None);
+    let mid = request(&s.addr, "GET", "/runs/1/designer?t=30", Some(&dan), None);
     assert_eq!(mid.status, 200, "{}", mid.body);
     assert!(drawn(&mid.body, 'R') > 0, "a node runs 30 s in");
     for (query, want, says) in [
@@ -99,18 +100,18 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
             &s.addr,
             "GET",
             &format!("/runs/1/designer{query}"),
-            Some(&cookie),
+            Some(&dan),
             None,
         );
         assert_eq!(r.status, want, "{query}: {}", r.body);
         assert!(r.body.contains(says), "{query}: {}", r.body);
     }
     assert_eq!(
-        request(&s.addr, "GET", "/runs/99/designer", Some(&cookie), None).status,
+        request(&s.addr, "GET", "/runs/99/designer", Some(&dan), None).status,
         404
     );
     assert_eq!(
-        request(&s.addr, "GET", "/runs/x/designer", Some(&cookie), None).status,
+        request(&s.addr, "GET", "/runs/x/designer", Some(&dan), None).status,
         400
     );
 }

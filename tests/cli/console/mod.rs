@@ -2,6 +2,7 @@
 //! over HTTP (`http.rs`: access, CSRF, bad input, a whole run with its gates and a Stop)
 //! and in headless Chromium (`browser.rs`); the preview before Start (`preview.rs`).
 
+mod access;
 mod browser;
 mod designer;
 mod http;

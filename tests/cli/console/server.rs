@@ -26,29 +26,37 @@ impl Drop for Server {
 impl Server {
     /// A server at `speed`× real time with one clinician.
     pub fn start(speed: &str) -> Server {
+        Server::with_users(speed, &[(USER, "clinician")])
+    }
+
+    /// A server at `speed`× real time with these (name, role) users, all with
+    /// [`PASSWORD`].
+    pub fn with_users(speed: &str, users: &[(&str, &str)]) -> Server {
         let data = tempfile::tempdir().expect("a temp dir");
         let dir = data.path().to_str().expect("utf-8").to_owned();
-        let mut add = Command::new(env!("CARGO_BIN_EXE_redress"))
-            .args([
-                "users",
-                "add",
-                USER,
-                "--role",
-                "clinician",
-                "--password-stdin",
-                "--data",
-                &dir,
-            ])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .spawn()
-            .expect("redress users runs");
-        add.stdin
-            .take()
-            .expect("stdin")
-            .write_all(format!("{PASSWORD}\n").as_bytes())
-            .expect("writes");
-        assert!(add.wait().expect("ends").success(), "users add succeeds");
+        for (name, role) in users {
+            let mut add = Command::new(env!("CARGO_BIN_EXE_redress"))
+                .args([
+                    "users",
+                    "add",
+                    name,
+                    "--role",
+                    role,
+                    "--password-stdin",
+                    "--data",
+                    &dir,
+                ])
+                .stdin(Stdio::piped())
+                .stdout(Stdio::piped())
+                .spawn()
+                .expect("redress users runs");
+            add.stdin
+                .take()
+                .expect("stdin")
+                .write_all(format!("{PASSWORD}\n").as_bytes())
+                .expect("writes");
+            assert!(add.wait().expect("ends").success(), "users add succeeds");
+        }
         let mut child = Command::new(env!("CARGO_BIN_EXE_redress"))
             .args([
                 "serve",
@@ -139,12 +147,17 @@ pub fn request(
 
 /// Log in: the session cookie ("name=value").
 pub fn login(addr: &str) -> String {
+    login_as(addr, USER)
+}
+
+/// Log in as `name` (with [`PASSWORD`]): the session cookie.
+pub fn login_as(addr: &str, name: &str) -> String {
     let r = request(
         addr,
         "POST",
         "/login",
         None,
-        Some(&format!("name={USER}&password={PASSWORD}")),
+        Some(&format!("name={name}&password={PASSWORD}")),
     );
     assert_eq!(r.status, 303, "{}", r.body);
     let c = r.header("set-cookie").expect("a cookie");
