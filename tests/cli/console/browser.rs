@@ -13,6 +13,9 @@ use fantoccini::{Client, ClientBuilder, Locator};
 
 use super::server::{PASSWORD, Server, USER};
 
+/// The admin of the whole-flow test, who reads the tree and the audit log afterwards.
+const ADMIN: &str = "ada";
+
 const CHROMIUM: &str = "/usr/bin/chromium";
 const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
 
@@ -167,10 +170,14 @@ async fn click(c: &Client, at: Locator<'_>) {
 }
 
 async fn log_in(c: &Client, s: &Server) {
+    log_in_as(c, s, USER).await;
+}
+
+async fn log_in_as(c: &Client, s: &Server, name: &str) {
     c.goto(&format!("http://{}/login", s.addr))
         .await
         .expect("login page");
-    type_into(c, "name", USER).await;
+    type_into(c, "name", name).await;
     type_into(c, "password", PASSWORD).await;
     click(c, Locator::Id("login")).await;
     wait_text(c, "h1", 10, |t| t == "Patients").await;
@@ -238,7 +245,7 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
         return;
     }
     let _alone = crate::wall_clock();
-    let s = Server::start("100");
+    let s = Server::with_users("100", &[(USER, "clinician"), (ADMIN, "admin")]);
     let started = Instant::now();
     runtime().block_on(async {
         let b = browser().await;
@@ -262,6 +269,36 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
         assert!(headline.contains("completed"), "{headline}");
         assert!(text(c, "table").await.contains("Highest force on the skin"));
         shot(c, "6-report").await;
+        // An admin reads the run's tree as recorded, then the audit log.
+        click(c, Locator::Css("header form button")).await;
+        wait_text(c, "h1", 10, |t| t == "Log in").await;
+        log_in_as(c, &s, ADMIN).await;
+        c.goto(&format!("http://{}/runs/1/designer", s.addr))
+            .await
+            .expect("the designer view");
+        wait_text(c, "h1", 10, |t| t.starts_with("Designer view")).await;
+        let done = c
+            .find_all(Locator::Css("#tree .node.st-s"))
+            .await
+            .expect("nodes");
+        assert!(done.len() > 10, "succeeded nodes drawn: {}", done.len());
+        assert!(text(c, "#board").await.contains("coverage_2"));
+        // Back to the second strip's placement with the slider's page.
+        c.goto(&format!("http://{}/runs/1/designer?t=180", s.addr))
+            .await
+            .expect("the replay at 180 s");
+        let running = c
+            .find_all(Locator::Css("#tree .node.st-R"))
+            .await
+            .expect("nodes");
+        assert!(!running.is_empty(), "nodes run 180 s in");
+        assert!(!text(c, "#board").await.contains("coverage_2"), "not yet");
+        shot(c, "9-designer-replay").await;
+        click(c, Locator::Id("audit-link")).await;
+        wait_text(c, "h1", 10, |t| t == "Audit log").await;
+        let log = text(c, "#audit").await;
+        assert!(log.contains("start") && log.contains("confirm"), "{log}");
+        shot(c, "10-audit").await;
         b.quit().await;
     });
     println!(
