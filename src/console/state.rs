@@ -31,7 +31,10 @@ const KEPT: usize = 4;
 
 /// The last few replays read, so moving the time slider does not read the file again.
 #[derive(Clone, Default)]
-pub struct Replays(Arc<Mutex<Vec<(i64, Arc<Replay>)>>>);
+pub struct Replays(Arc<Mutex<Vec<Kept>>>);
+
+/// A replay kept, by run id.
+type Kept = (i64, Arc<Replay>);
 
 impl Replays {
     /// Run `id`'s replay, read from `path` unless kept.
