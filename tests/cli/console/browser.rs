@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use fantoccini::{Client, ClientBuilder, Locator};
 
-use super::server::{PASSWORD, Server, USER};
+use super::server::{PASSWORD, Server, USER, approve_gates, csrf, login, request};
 
 /// The admin of the whole-flow test, who reads the tree and the audit log afterwards.
 const ADMIN: &str = "ada";
@@ -361,4 +361,70 @@ fn browser_pages_refuse_access_without_a_login() {
         }
         b.quit().await;
     });
+}
+
+#[test]
+fn browser_designer_view_recolours_the_tree_live_and_offers_the_replay_at_the_end() {
+    if !browser_here("browser_designer_live") {
+        return;
+    }
+    let _alone = crate::wall_clock();
+    let s = Server::with_users("100", &[(USER, "clinician"), ("dan", "designer")]);
+    let started = Instant::now();
+    // The clinician starts the leg over HTTP; the designer watches in the browser.
+    let ana = login(&s.addr);
+    let token = csrf(&request(&s.addr, "GET", "/patients", Some(&ana), None).body);
+    request(
+        &s.addr,
+        "POST",
+        "/patients",
+        Some(&ana),
+        Some(&format!("csrf={token}&pseudonym=P-300&notes=&skin=normal")),
+    );
+    let r = request(
+        &s.addr,
+        "POST",
+        "/patients/1/runs",
+        Some(&ana),
+        Some(&format!(
+            "csrf={token}&procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30&check_pad=on&check_tape=on&check_patient=on"
+        )),
+    );
+    assert_eq!(r.status, 303, "{}", r.body);
+    runtime().block_on(async {
+        let b = browser().await;
+        let c = &b.client;
+        log_in_as(c, &s, "dan").await;
+        c.goto(&format!("http://{}/runs/1/designer", s.addr))
+            .await
+            .expect("the live designer view");
+        wait_text(c, "#state", 20, |t| t == "waiting").await;
+        // At the peel's gate: the nodes on the way to it run, the strips have not run.
+        let count = async |css: &str| c.find_all(Locator::Css(css)).await.map_or(0, |v| v.len());
+        assert!(
+            count("#tree .node.st-R").await > 0,
+            "running nodes coloured"
+        );
+        let never_at_gate = count("#tree .node.st-i").await;
+        shot(c, "11-designer-live").await;
+        approve_gates(&s.addr, &ana, &token, 1, 2);
+        let board = wait_text(c, "#board", 300, |t| t.contains("coverage_2")).await;
+        assert!(board.contains("coverage_1"), "{board}");
+        wait_text(c, "#state", 30, |t| t == "finished").await;
+        let finished = c.find(Locator::Id("finished")).await.expect("the end note");
+        assert!(
+            finished.is_displayed().await.unwrap_or(false),
+            "the replay is offered"
+        );
+        let never_at_end = count("#tree .node.st-i").await;
+        assert!(
+            never_at_end < never_at_gate,
+            "the script recoloured the nodes that ran since: {never_at_gate} → {never_at_end}"
+        );
+        b.quit().await;
+    });
+    println!(
+        "browser designer live: {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
 }
