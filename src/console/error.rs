@@ -23,6 +23,9 @@ pub enum ConsoleError {
     /// The run could not be set up.
     #[error(transparent)]
     Run(#[from] crate::Error),
+    /// A run's recording could not be read (the designer view's replay).
+    #[error(transparent)]
+    Recording(#[from] crate::record::RecordError),
 }
 
 /// A request's failure as the browser sees it.

@@ -430,35 +430,21 @@ async fn audit_page(
     allow(&s, &user, Action::Audit)?;
     let total = s.db.audit_count()?;
     let pages = total.div_ceil(u64::from(audit::PER_PAGE)).max(1);
-    let page = match q.get("page").map(|v| v.trim()) {
+    let number = match q.get("page").map(|v| v.trim()) {
         None | Some("") => 1,
         Some(v) => v.parse::<u64>().ok().filter(|p| *p >= 1).ok_or_else(|| {
             HttpError::bad(format!("page must be a whole number from 1, found '{v}'"))
         })?,
     };
-    if page > pages {
+    if number > pages {
         return Err(HttpError::not_found(format!(
-            "page {page} of the audit log (it has {pages})"
+            "page {number} of the audit log (it has {pages})"
         )));
     }
     let rows =
-        s.db.audit_page((page - 1) * u64::from(audit::PER_PAGE), audit::PER_PAGE)?;
-    Ok(Html(page_html(&user, total, page, pages, &rows)))
-}
-
-/// The audit page's HTML.
-fn page_html(
-    user: &LoggedIn,
-    total: u64,
-    page: u64,
-    pages: u64,
-    rows: &[crate::console::db::AuditRow],
-) -> String {
-    self::page(
-        "Audit log",
-        Some(&user.0),
-        &audit::audit(rows, page, pages, total),
-    )
+        s.db.audit_page((number - 1) * u64::from(audit::PER_PAGE), audit::PER_PAGE)?;
+    let body = audit::audit(&rows, number, pages, total);
+    Ok(Html(page("Audit log", Some(&user.0), &body)))
 }
 
 async fn report_page(

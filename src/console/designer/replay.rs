@@ -38,12 +38,11 @@ impl Replay {
     /// Read the recording at `path`.
     pub fn open(path: &Path) -> Result<Replay, ConsoleError> {
         let name = path.display().to_string();
-        let bad = |e: crate::record::RecordError| ConsoleError::Input(e.to_string());
-        let rec = read(path).map_err(bad)?;
-        let t = trace(&name, &rec).map_err(bad)?;
+        let rec = read(path)?;
+        let t = trace(&name, &rec)?;
         let times = rec.on(Topic::Transitions.name()).map(|m| m.log_time);
         let transitions: Vec<(u64, TraceTransition)> = times.zip(t.transitions).collect();
-        let board = board_changes(&name, &rec).map_err(bad)?;
+        let board = board_changes(&name, &rec)?;
         let start_ns = transitions
             .first()
             .map(|(t, _)| *t)
