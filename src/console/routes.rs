@@ -6,7 +6,7 @@ use std::convert::Infallible;
 use std::sync::atomic::Ordering;
 
 use axum::Router;
-use axum::extract::{DefaultBodyLimit, Form, Path, State};
+use axum::extract::{DefaultBodyLimit, Form, Path, Query, State};
 use axum::http::header::{CACHE_CONTROL, CONTENT_TYPE, SET_COOKIE};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{Html, IntoResponse, Redirect, Response};
@@ -14,13 +14,17 @@ use axum::routing::{get, post};
 use bt_core::Answer;
 use futures_util::stream::Stream;
 
+use crate::console::access::{Action, allow as role_allows, may};
 use crate::console::assets::get as asset_named;
 use crate::console::auth::{self, LoggedIn};
 use crate::console::db::{Patient, RunRow, Skin};
 use crate::console::error::HttpError;
-use crate::console::pages::{layout::page, live, login, patients, report};
+use crate::console::pages::{
+    audit, designer, layout::page, live, login, patients, preview, report,
+};
 use crate::console::plain_report::PlainReport;
-use crate::console::start_run::start as start_a_run;
+use crate::console::preview::preview as plan_preview;
+use crate::console::start_run::{Refused, check as check_form, start as start_a_run};
 use crate::console::state::AppState;
 
 /// Largest request body accepted (forms are small): larger ones get 413.
@@ -37,12 +41,15 @@ pub fn router(state: AppState) -> Router {
         .route("/logout", post(logout))
         .route("/patients", get(patients_page).post(patients_post))
         .route("/patients/{id}", get(patient_page).post(patient_edit))
+        .route("/patients/{id}/preview", get(preview_page))
         .route("/patients/{id}/runs", post(run_start))
         .route("/runs/{id}", get(run_page))
         .route("/runs/{id}/report", get(report_page))
+        .route("/runs/{id}/designer", get(designer_page))
         .route("/runs/{id}/confirm", post(run_confirm))
         .route("/runs/{id}/stop", post(run_stop))
         .route("/api/runs/{id}/events", get(run_events))
+        .route("/audit", get(audit_page))
         .route("/assets/{name}", get(asset))
         .fallback(|| async { HttpError::not_found("page") })
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
@@ -65,6 +72,13 @@ fn patient_or_404(s: &AppState, id: i64) -> Result<Patient, HttpError> {
 fn run_or_404(s: &AppState, id: i64) -> Result<RunRow, HttpError> {
     s.db.run(id)?
         .ok_or_else(|| HttpError::not_found(format!("run {id}")))
+}
+
+/// `user` may do `action`, or a 403 page in plain words (the refusal audited).
+fn allow(s: &AppState, user: &LoggedIn, action: Action) -> Result<(), HttpError> {
+    role_allows(&user.0, action).inspect_err(|e| {
+        let _ = s.db.audit(Some(&user.0.name), "denied", &e.message);
+    })
 }
 
 fn csrf(user: &LoggedIn, f: &Fields) -> Result<(), HttpError> {
@@ -131,6 +145,7 @@ async fn patients_page(
     State(s): State<AppState>,
     user: LoggedIn,
 ) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let list = s.db.patients()?;
     Ok(Html(page(
         "Patients",
@@ -145,6 +160,7 @@ async fn patients_post(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::EditPatients)?;
     let pseudonym = field(&f, "pseudonym")?.trim();
     let notes = f.get("notes").map_or("", String::as_str);
     let skin = Skin::parse(field(&f, "skin")?)
@@ -192,21 +208,80 @@ async fn patient_page(
     State(s): State<AppState>,
     user: LoggedIn,
     Path(id): Path<i64>,
+    Query(values): Query<Fields>,
 ) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let p = patient_or_404(&s, id)?;
-    let runs = s.db.runs_of(id)?;
-    let body = patients::patient(
-        &p,
-        &runs,
-        &s.catalog,
-        &user.0.csrf,
-        &patients::RunForm::default(),
-    );
-    Ok(Html(page(
+    let form = patients::RunForm {
+        values,
+        ..patients::RunForm::default()
+    };
+    Ok(Html(patient_html(&s, &user, &p, &form)?))
+}
+
+/// Patient `p`'s page with the new-run form as `form` holds it.
+fn patient_html(
+    s: &AppState,
+    user: &LoggedIn,
+    p: &Patient,
+    form: &patients::RunForm,
+) -> Result<String, HttpError> {
+    let runs = s.db.runs_of(p.id)?;
+    let body = patients::patient(p, &runs, &s.catalog, &user.0, form);
+    Ok(page(
         &format!("Patient {}", p.pseudonym),
         Some(&user.0),
         &body,
-    )))
+    ))
+}
+
+/// The preview page of `procedure` (checked) for `p`: planned on a blocking thread, as
+/// planning every strip and checking its reach takes a moment.
+async fn preview_html(
+    user: &LoggedIn,
+    p: &Patient,
+    procedure: crate::catalog::Procedure,
+    form: &patients::RunForm,
+) -> Result<String, HttpError> {
+    let (procedure, plan) = tokio::task::spawn_blocking(move || {
+        let plan = plan_preview(&procedure);
+        (procedure, plan)
+    })
+    .await
+    .map_err(|e| HttpError {
+        status: axum::http::StatusCode::INTERNAL_SERVER_ERROR,
+        message: format!("the preview could not be planned: {e}"),
+    })?;
+    let plan = plan?;
+    Ok(page(
+        &format!("Preview: {}", procedure.title),
+        Some(&user.0),
+        &preview::preview(p, &procedure, &plan, form, &user.0.csrf),
+    ))
+}
+
+async fn preview_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Query(f): Query<Fields>,
+) -> Result<Response, HttpError> {
+    allow(&s, &user, Action::RunProcedures)?;
+    let p = patient_or_404(&s, id)?;
+    match check_form(&s, &p, &f) {
+        Ok(procedure) => {
+            let form = patients::RunForm {
+                values: f,
+                ..patients::RunForm::default()
+            };
+            Ok(Html(preview_html(&user, &p, procedure, &form).await?).into_response())
+        }
+        Err(form) => Ok((
+            axum::http::StatusCode::BAD_REQUEST,
+            Html(patient_html(&s, &user, &p, &form)?),
+        )
+            .into_response()),
+    }
 }
 
 async fn patient_edit(
@@ -216,6 +291,7 @@ async fn patient_edit(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::EditPatients)?;
     let notes = f.get("notes").map_or("", String::as_str);
     if notes.len() > 2000 {
         return Err(HttpError::bad("notes are at most 2000 characters"));
@@ -240,23 +316,37 @@ async fn run_start(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::RunProcedures)?;
     let p = patient_or_404(&s, id)?;
     match start_a_run(&s, &user.0, &p, &f)? {
         Ok(run) => Ok(Redirect::to(&format!("/runs/{run}")).into_response()),
-        Err(form) => {
-            let runs = s.db.runs_of(id)?;
-            let body = patients::patient(&p, &runs, &s.catalog, &user.0.csrf, &form);
-            Ok((
-                axum::http::StatusCode::BAD_REQUEST,
-                Html(page(
-                    &format!("Patient {}", p.pseudonym),
-                    Some(&user.0),
-                    &body,
-                )),
-            )
-                .into_response())
-        }
+        Err(Refused::Form(form)) => Ok((
+            axum::http::StatusCode::BAD_REQUEST,
+            Html(patient_html(&s, &user, &p, &form)?),
+        )
+            .into_response()),
+        Err(Refused::Checklist(procedure, form)) => Ok((
+            axum::http::StatusCode::BAD_REQUEST,
+            Html(preview_html(&user, &p, *procedure, &form).await?),
+        )
+            .into_response()),
     }
+}
+
+/// A link to run `id`'s designer view, for those who may open it.
+fn designer_link(user: &LoggedIn, id: i64) -> String {
+    if may(user.0.role, Action::Design) {
+        format!(
+            r#"<p class="noprint"><a href="/runs/{id}/designer" id="designer-link">Designer view: the tree and its blackboard</a></p>"#
+        )
+    } else {
+        String::new()
+    }
+}
+
+/// The live page of run `id`, with the designer link for those who may.
+fn live_body(user: &LoggedIn, id: i64) -> String {
+    format!("{}{}", live::live(id), designer_link(user, id))
 }
 
 async fn run_page(
@@ -264,16 +354,97 @@ async fn run_page(
     user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Response, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let run = run_or_404(&s, id)?;
     if s.hub.get(id).is_some() {
         return Ok(Html(page(
             &format!("Run {id}: {}", run.procedure),
             Some(&user.0),
-            &live::live(id),
+            &live_body(&user, id),
         ))
         .into_response());
     }
     Ok(Redirect::to(&format!("/runs/{id}/report")).into_response())
+}
+
+async fn designer_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Path(id): Path<i64>,
+    Query(q): Query<Fields>,
+) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::Design)?;
+    let run = run_or_404(&s, id)?;
+    let t = match q.get("t").map(|v| v.trim()) {
+        None | Some("") => None,
+        Some(v) => Some(
+            v.parse::<f64>()
+                .ok()
+                .filter(|t| t.is_finite() && *t >= 0.0)
+                .ok_or_else(|| {
+                    HttpError::bad(format!(
+                        "t must be a time in seconds from the run's start (0 or more), found '{v}'"
+                    ))
+                })?,
+        ),
+    };
+    let title = format!("Designer view of run {id}: {}", run.procedure);
+    if let Some(live) = s.hub.get(id)
+        && t.is_none()
+    {
+        let snap = live.tx.borrow().clone();
+        if snap.state != "finished" {
+            let body = designer::live(id, &live.tree, &snap.nodes, &snap.board);
+            return Ok(Html(page(&title, Some(&user.0), &body)));
+        }
+    }
+    let path = run.recording.clone().ok_or_else(|| {
+        HttpError::not_found(format!(
+            "a recording of run {id} (it is still running, or it ended without one)"
+        ))
+    })?;
+    let replays = s.replays.clone();
+    let replay = tokio::task::spawn_blocking(move || replays.get(id, std::path::Path::new(&path)))
+        .await
+        .map_err(|e| HttpError {
+            status: axum::http::StatusCode::INTERNAL_SERVER_ERROR,
+            message: format!("the recording could not be read: {e}"),
+        })??;
+    let end = replay.duration_s();
+    let t = t.unwrap_or(end);
+    if t > end + 1e-6 {
+        return Err(HttpError::bad(format!(
+            "t must be within the run: 0–{end:.2} s, found {t}"
+        )));
+    }
+    let moment = replay.at(t);
+    let body = designer::replay(id, &replay, t, &moment);
+    Ok(Html(page(&title, Some(&user.0), &body)))
+}
+
+async fn audit_page(
+    State(s): State<AppState>,
+    user: LoggedIn,
+    Query(q): Query<Fields>,
+) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::Audit)?;
+    let total = s.db.audit_count()?;
+    let pages = total.div_ceil(u64::from(audit::PER_PAGE)).max(1);
+    let number = match q.get("page").map(|v| v.trim()) {
+        None | Some("") => 1,
+        Some(v) => v.parse::<u64>().ok().filter(|p| *p >= 1).ok_or_else(|| {
+            HttpError::bad(format!("page must be a whole number from 1, found '{v}'"))
+        })?,
+    };
+    if number > pages {
+        return Err(HttpError::not_found(format!(
+            "page {number} of the audit log (it has {pages})"
+        )));
+    }
+    let rows =
+        s.db.audit_page((number - 1) * u64::from(audit::PER_PAGE), audit::PER_PAGE)?;
+    let body = audit::audit(&rows, number, pages, total);
+    Ok(Html(page("Audit log", Some(&user.0), &body)))
 }
 
 async fn report_page(
@@ -281,6 +452,7 @@ async fn report_page(
     user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Html<String>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let run = run_or_404(&s, id)?;
     let patient =
         s.db.patient(run.patient_id)?
@@ -293,7 +465,11 @@ async fn report_page(
     Ok(Html(page(
         &format!("Report of run {id}"),
         Some(&user.0),
-        &report::report(&run, &patient, r.as_ref()),
+        &format!(
+            "{}{}",
+            report::report(&run, &patient, r.as_ref()),
+            designer_link(&user, id)
+        ),
     )))
 }
 
@@ -304,6 +480,7 @@ async fn run_confirm(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::RunProcedures)?;
     let live = s.hub.running(id)?;
     let ticket: u64 = field(&f, "ticket")?
         .parse()
@@ -351,6 +528,7 @@ async fn run_stop(
     Form(f): Form<Fields>,
 ) -> Result<Response, HttpError> {
     csrf(&user, &f)?;
+    allow(&s, &user, Action::Stop)?;
     let live = s.hub.running(id)?;
     live.stop.store(true, Ordering::Relaxed);
     s.db.audit(Some(&user.0.name), "stop", &format!("run {id}"))?;
@@ -359,9 +537,10 @@ async fn run_stop(
 
 async fn run_events(
     State(s): State<AppState>,
-    _user: LoggedIn,
+    user: LoggedIn,
     Path(id): Path<i64>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, HttpError> {
+    allow(&s, &user, Action::SeeRecords)?;
     let live = s.hub.running(id)?;
     let rx = live.tx.subscribe();
     // The current snapshot first, then each new one; a slow browser skips to the latest.

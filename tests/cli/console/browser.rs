@@ -11,7 +11,10 @@ use std::time::{Duration, Instant};
 
 use fantoccini::{Client, ClientBuilder, Locator};
 
-use super::server::{PASSWORD, Server, USER};
+use super::server::{PASSWORD, Server, USER, approve_gates, csrf, login, request};
+
+/// The admin of the whole-flow test, who reads the tree and the audit log afterwards.
+const ADMIN: &str = "ada";
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
@@ -167,16 +170,21 @@ async fn click(c: &Client, at: Locator<'_>) {
 }
 
 async fn log_in(c: &Client, s: &Server) {
+    log_in_as(c, s, USER).await;
+}
+
+async fn log_in_as(c: &Client, s: &Server, name: &str) {
     c.goto(&format!("http://{}/login", s.addr))
         .await
         .expect("login page");
-    type_into(c, "name", USER).await;
+    type_into(c, "name", name).await;
     type_into(c, "password", PASSWORD).await;
     click(c, Locator::Id("login")).await;
     wait_text(c, "h1", 10, |t| t == "Patients").await;
 }
 
-/// Add patient `id` and start the leg on them, ticking the checklist.
+/// Add patient `id`, choose the leg, preview its strips and start it, ticking the
+/// checklist.
 async fn start_leg(c: &Client, id: &str, screens: bool) {
     type_into(c, "pseudonym", id).await;
     click(c, Locator::Id("add-patient")).await;
@@ -184,6 +192,33 @@ async fn start_leg(c: &Client, id: &str, screens: bool) {
     click(c, Locator::Css("#body .site[data-site=leg] circle")).await;
     if screens {
         shot(c, "3-patient-and-new-run").await;
+    }
+    click(c, Locator::Id("preview-plan")).await;
+    wait_text(c, "h1", 30, |t| t.starts_with("Preview")).await;
+    // The leg's two parallel strips, drawn from the planner, each with its reach.
+    let strips = c
+        .find_all(Locator::Css("#preview .strip polyline"))
+        .await
+        .expect("strips");
+    assert_eq!(strips.len(), 2, "both planned strips are drawn");
+    for strip in &strips {
+        let points = strip
+            .attr("points")
+            .await
+            .expect("points")
+            .unwrap_or_default();
+        assert!(
+            points.split(' ').count() > 10,
+            "a strip follows the skin: {points}"
+        );
+    }
+    let reach = text(c, "#reach").await;
+    assert!(
+        reach.contains("Strip 1: both arms reach it") && reach.contains("Strip 2"),
+        "{reach}"
+    );
+    if screens {
+        shot(c, "3b-preview").await;
     }
     for b in ["check_pad", "check_tape", "check_patient"] {
         c.find(Locator::Id(b))
@@ -210,7 +245,7 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
         return;
     }
     let _alone = crate::wall_clock();
-    let s = Server::start("100");
+    let s = Server::with_users("100", &[(USER, "clinician"), (ADMIN, "admin")]);
     let started = Instant::now();
     runtime().block_on(async {
         let b = browser().await;
@@ -234,6 +269,36 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
         assert!(headline.contains("completed"), "{headline}");
         assert!(text(c, "table").await.contains("Highest force on the skin"));
         shot(c, "6-report").await;
+        // An admin reads the run's tree as recorded, then the audit log.
+        click(c, Locator::Css("header form button")).await;
+        wait_text(c, "h1", 10, |t| t == "Log in").await;
+        log_in_as(c, &s, ADMIN).await;
+        c.goto(&format!("http://{}/runs/1/designer", s.addr))
+            .await
+            .expect("the designer view");
+        wait_text(c, "h1", 10, |t| t.starts_with("Designer view")).await;
+        let done = c
+            .find_all(Locator::Css("#tree .node.st-s"))
+            .await
+            .expect("nodes");
+        assert!(done.len() > 10, "succeeded nodes drawn: {}", done.len());
+        assert!(text(c, "#board").await.contains("coverage_2"));
+        // Back to the second strip's placement with the slider's page.
+        c.goto(&format!("http://{}/runs/1/designer?t=180", s.addr))
+            .await
+            .expect("the replay at 180 s");
+        let running = c
+            .find_all(Locator::Css("#tree .node.st-R"))
+            .await
+            .expect("nodes");
+        assert!(!running.is_empty(), "nodes run 180 s in");
+        assert!(!text(c, "#board").await.contains("coverage_2"), "not yet");
+        shot(c, "9-designer-replay").await;
+        click(c, Locator::Id("audit-link")).await;
+        wait_text(c, "h1", 10, |t| t == "Audit log").await;
+        let log = text(c, "#audit").await;
+        assert!(log.contains("start") && log.contains("confirm"), "{log}");
+        shot(c, "10-audit").await;
         b.quit().await;
     });
     println!(
@@ -296,4 +361,70 @@ fn browser_pages_refuse_access_without_a_login() {
         }
         b.quit().await;
     });
+}
+
+#[test]
+fn browser_designer_view_recolours_the_tree_live_and_offers_the_replay_at_the_end() {
+    if !browser_here("browser_designer_live") {
+        return;
+    }
+    let _alone = crate::wall_clock();
+    let s = Server::with_users("100", &[(USER, "clinician"), ("dan", "designer")]);
+    let started = Instant::now();
+    // The clinician starts the leg over HTTP; the designer watches in the browser.
+    let ana = login(&s.addr);
+    let token = csrf(&request(&s.addr, "GET", "/patients", Some(&ana), None).body);
+    request(
+        &s.addr,
+        "POST",
+        "/patients",
+        Some(&ana),
+        Some(&format!("csrf={token}&pseudonym=P-300&notes=&skin=normal")),
+    );
+    let r = request(
+        &s.addr,
+        "POST",
+        "/patients/1/runs",
+        Some(&ana),
+        Some(&format!(
+            "csrf={token}&procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30&check_pad=on&check_tape=on&check_patient=on"
+        )),
+    );
+    assert_eq!(r.status, 303, "{}", r.body);
+    runtime().block_on(async {
+        let b = browser().await;
+        let c = &b.client;
+        log_in_as(c, &s, "dan").await;
+        c.goto(&format!("http://{}/runs/1/designer", s.addr))
+            .await
+            .expect("the live designer view");
+        wait_text(c, "#state", 20, |t| t == "waiting").await;
+        // At the peel's gate: the nodes on the way to it run, the strips have not run.
+        let count = async |css: &str| c.find_all(Locator::Css(css)).await.map_or(0, |v| v.len());
+        assert!(
+            count("#tree .node.st-R").await > 0,
+            "running nodes coloured"
+        );
+        let never_at_gate = count("#tree .node.st-i").await;
+        shot(c, "11-designer-live").await;
+        approve_gates(&s.addr, &ana, &token, 1, 2);
+        let board = wait_text(c, "#board", 300, |t| t.contains("coverage_2")).await;
+        assert!(board.contains("coverage_1"), "{board}");
+        wait_text(c, "#state", 30, |t| t == "finished").await;
+        let finished = c.find(Locator::Id("finished")).await.expect("the end note");
+        assert!(
+            finished.is_displayed().await.unwrap_or(false),
+            "the replay is offered"
+        );
+        let never_at_end = count("#tree .node.st-i").await;
+        assert!(
+            never_at_end < never_at_gate,
+            "the script recoloured the nodes that ran since: {never_at_gate} → {never_at_end}"
+        );
+        b.quit().await;
+    });
+    println!(
+        "browser designer live: {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
 }
