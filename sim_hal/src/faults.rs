@@ -12,7 +12,8 @@
 //!   `at_mm` from the lifted end: the flap comes away loose, the rest stays stuck.
 //! - `ArmFault`, `ArmCommLoss`: the arm stops where it is and refuses every command from
 //!   then on (a reflex; a lost link, whose controller stops the arm the same way); its
-//!   health reports the fault.
+//!   health reports the fault. A link that comes back (`until_s`) ends it: the arm reports
+//!   healthy and takes commands again, still holding where it stopped.
 //! - `IkInfeasible`: the arm's kinematics pins every joint where it is, so no target has
 //!   a solution (skills check reach before moving, and refuse).
 //! - `ScanHoles`, `ScanNan`: scans lack the triangles round the wound, or fail with NaN

@@ -10,9 +10,9 @@ use redress::eval::faults::{Verdict, cases, run_case};
 use redress::record::End;
 use redress::record::read::read;
 
-/// The evaluation's own verdicts, breach counts and recording checks, on the leg's twelve
-/// cells. Every cell's outcome in every procedure is a tree test
-/// (`trees/procedures/*.faults.test.ron`, run by `tests/trees`): running all 48 here too
+/// The evaluation's own verdicts, breach counts and recording checks, on the leg's
+/// thirteen cells. Every cell's outcome in every procedure is a tree test
+/// (`trees/procedures/*.faults.test.ron`, run by `tests/trees`): running all 52 here too
 /// would run each twice; `.ci/nightly` runs the whole table.
 #[test]
 fn every_fault_in_the_leg_procedure_recovers_or_aborts_safely_and_loses_nothing() {
@@ -88,12 +88,13 @@ fn every_fault_in_the_leg_procedure_recovers_or_aborts_safely_and_loses_nothing(
         "{slips:?}"
     );
     // A transient of the force sensing (a 20 ms spike while scratching, a 200 ms dropout
-    // during the peel) is resumed past by the envelope's resume rule, and the procedure
-    // completes; a drifting zero, which the F/T reads and the arm does not feel, stays
-    // stopped and ends in a safe abort.
+    // during the peel) is resumed past by the envelope's resume rule, a 100 ms loss of
+    // the hand arm's link during the peel is waited out, and the procedure completes; a
+    // drifting zero, which the F/T reads and the arm does not feel, stays stopped and
+    // ends in a safe abort.
     for c in cells
         .iter()
-        .filter(|c| c.case == "ft_spike" || c.case == "ft_dropout")
+        .filter(|c| matches!(c.case, "ft_spike" | "ft_dropout" | "comm_blip"))
     {
         assert_eq!(c.verdict, Verdict::Recovered, "{c:?}");
     }

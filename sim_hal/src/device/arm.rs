@@ -168,6 +168,12 @@ impl SimArm {
         }
     }
 
+    /// The link to a stopped arm is back (the end of an injected `ArmCommLoss`): it
+    /// reports healthy and takes commands again, holding where it stopped until then.
+    pub(crate) fn link_back(&mut self) {
+        self.down = None;
+    }
+
     /// One control step at `now`: the command's target, the tool's move towards it, and
     /// the joints following the tool.
     pub(crate) fn step(&mut self, now: Duration, dt: f64) {

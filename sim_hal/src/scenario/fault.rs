@@ -81,12 +81,16 @@ pub enum Fault {
         at_s: f64,
     },
     /// An arm's link drops at `at_s`: it stops where it is (the controller's reflex on a
-    /// lost connection) and no command reaches it any more.
+    /// lost connection) and no command reaches it until the link is back at `until_s`
+    /// (never, without it). Back, the arm reports healthy and holds until commanded.
     ArmCommLoss {
         /// Which arm.
         arm: FaultArm,
         /// When, s.
         at_s: f64,
+        /// When the link is back, s (absent: for good).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        until_s: Option<f64>,
     },
     /// An arm's kinematics finds no joint solution for any target, its current pose
     /// included (a joint locked at its limit), from `from_s` to `until_s`.
@@ -174,8 +178,9 @@ impl Fault {
                 from_s, until_s, ..
             } => Some((from_s, until_s)),
             Fault::FtBiasDrift { from_s, .. } => Some((from_s, f64::INFINITY)),
-            Fault::ArmFault { at_s, .. } | Fault::ArmCommLoss { at_s, .. } => {
-                Some((at_s, f64::INFINITY))
+            Fault::ArmFault { at_s, .. } => Some((at_s, f64::INFINITY)),
+            Fault::ArmCommLoss { at_s, until_s, .. } => {
+                Some((at_s, until_s.unwrap_or(f64::INFINITY)))
             }
             Fault::GraspSlip { .. } | Fault::TapeTear { .. } => None,
         }

@@ -35,8 +35,10 @@ impl Sim {
             .zip(fx.down.into_iter().zip(fx.ik_locked))
         {
             arm.ik_locked = locked;
-            if let Some(why) = down {
-                arm.break_down(why.to_string());
+            match down {
+                Some(why) => arm.break_down(why.to_string()),
+                // A fault for good never ends: only a link that came back gets here.
+                None => arm.link_back(),
             }
         }
         (fx.dropout, fx.push)

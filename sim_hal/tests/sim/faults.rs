@@ -104,6 +104,7 @@ fn a_faulted_arm_stops_refuses_commands_and_says_so() {
             Fault::ArmCommLoss {
                 arm: FaultArm::Hand,
                 at_s: 0.1,
+                until_s: None,
             },
             ArmId::Hand,
         ),
@@ -120,6 +121,31 @@ fn a_faulted_arm_stops_refuses_commands_and_says_so() {
         };
         assert!(sim.arm(other).unwrap().command(ArmCommand::Hold).is_ok());
     }
+}
+
+#[test]
+fn a_link_that_comes_back_ends_the_fault_and_the_arm_holds_where_it_stopped() {
+    let mut sim = with(
+        vec![Fault::ArmCommLoss {
+            arm: FaultArm::Hand,
+            at_s: 0.1,
+            until_s: Some(0.2),
+        }],
+        false,
+    );
+    step_to(&mut sim, 0.15);
+    let stopped = sim.arm(ArmId::Hand).unwrap().state().tool;
+    assert!(matches!(
+        sim.arm(ArmId::Hand).unwrap().health(),
+        Health::Fault(_)
+    ));
+    assert!(sim.arm(ArmId::Hand).unwrap().command(ArmCommand::Hold).is_err());
+    step_to(&mut sim, 0.3);
+    let a = sim.arm(ArmId::Hand).unwrap();
+    assert!(matches!(a.health(), Health::Ok), "{:?}", a.health());
+    let held = a.state().tool;
+    assert!((held.translation.vector - stopped.translation.vector).norm() < 1e-6);
+    assert!(a.command(ArmCommand::Hold).is_ok(), "it takes commands again");
 }
 
 #[test]

@@ -85,10 +85,20 @@ pub fn cases() -> Vec<FaultCase> {
         ),
         c(
             "comm_loss",
-            "the hand arm's link drops at 100 s (taking tape)",
+            "the hand arm's link drops at 100 s (taking tape), for good",
             Fault::ArmCommLoss {
                 arm: FaultArm::Hand,
                 at_s: 100.0,
+                until_s: None,
+            },
+        ),
+        c(
+            "comm_blip",
+            "the hand arm's link drops for 100 ms during the peel (40 s)",
+            Fault::ArmCommLoss {
+                arm: FaultArm::Hand,
+                at_s: 40.0,
+                until_s: Some(40.1),
             },
         ),
         c(
