@@ -1,5 +1,6 @@
 //! `redress demos record`: demonstrations of tape initial detachment by the scripted
-//! experts in the simulator, written to an MCAP file.
+//! experts in the simulator, written to an MCAP file; `redress demos export --lerobot` and
+//! `import --lerobot`: the same demonstrations as a LeRobot dataset and back.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -24,6 +25,32 @@ pub struct Args {
 enum Demos {
     /// Record demonstrations of the scripted expert scratching a tape's end loose.
     Record(RecordArgs),
+    /// Write a demonstration file as a LeRobot dataset (needs the `lerobot` feature).
+    Export(ExportArgs),
+    /// Read a LeRobot dataset back into a demonstration file (needs the `lerobot` feature).
+    Import(ImportArgs),
+}
+
+/// Arguments of `redress demos export`.
+#[derive(Debug, clap::Args)]
+struct ExportArgs {
+    /// The demonstration file (MCAP, from `redress demos record`).
+    #[arg(long, value_name = "FILE")]
+    demos: PathBuf,
+    /// The dataset folder to write (new, or empty).
+    #[arg(long, value_name = "DIR")]
+    lerobot: PathBuf,
+}
+
+/// Arguments of `redress demos import`.
+#[derive(Debug, clap::Args)]
+struct ImportArgs {
+    /// The LeRobot dataset folder to read.
+    #[arg(long, value_name = "DIR")]
+    lerobot: PathBuf,
+    /// The demonstration file to write (MCAP; must not exist).
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
 }
 
 /// Which expert demonstrates.
@@ -62,7 +89,14 @@ struct RecordArgs {
 }
 
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
-    let Demos::Record(a) = &args.command;
+    match &args.command {
+        Demos::Record(a) => run_record(a, io),
+        Demos::Export(a) => super::lerobot::export(&a.demos, &a.lerobot, io),
+        Demos::Import(a) => super::lerobot::import(&a.lerobot, &a.out, io),
+    }
+}
+
+fn run_record(a: &RecordArgs, io: &mut Io<'_>) -> Result<Exit, CliError> {
     let expert = match a.expert {
         ExpertArg::Ff => PolicyKind::ExpertFf,
         ExpertArg::Nf => PolicyKind::ExpertNf,

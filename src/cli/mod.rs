@@ -10,6 +10,7 @@ mod eval;
 mod graph;
 mod inspect;
 mod io;
+mod lerobot;
 mod nodes;
 mod plan;
 mod procedure_arg;

@@ -1,8 +1,11 @@
 //! Demonstrations for the learned detachment policies: the scripted experts recorded
 //! scratching in the simulator ([`record`]) and the MCAP files they are kept in
-//! ([`file`]), which `redress train` reads ([`train`]).
+//! ([`file`]), which `redress train` reads ([`train`]); with the `lerobot` feature, the
+//! same demonstrations as a LeRobot dataset (`lerobot`).
 
 pub mod file;
+#[cfg(feature = "lerobot")]
+pub mod lerobot;
 pub mod record;
 pub mod train;
 

@@ -25,6 +25,7 @@ mod console;
 mod coverage;
 mod eval_args;
 mod fuzz_inputs;
+mod lerobot;
 mod real_hal;
 mod tree_format;
 mod tree_tests;
