@@ -10,8 +10,9 @@ struct of PNG `bytes` and `path`, shape (1,) a plain value, shape (d,) a fixed-s
 the per-frame index columns (`DEFAULT_FEATURES`), the episode metadata
 (`meta/episodes/chunk-XXX/file-XXX.parquet`: frame ranges and data files), the tasks
 (`meta/tasks.parquet`, a pandas frame indexed by task) and `meta/stats.json`. Needs
-pyarrow and numpy alone (`pip install pyarrow`); the `lerobot` package pulls GPU torch
-wheels, so it is not used. Prints every problem found and exits 1 if there is one, else
+pyarrow and numpy (`pip install pyarrow numpy`); with Hugging Face `datasets`, pandas and
+Pillow installed too it also loads the dataset the way LeRobot's loader does. The
+`lerobot` package itself pulls GPU torch wheels, so it is not used. Prints every problem found and exits 1 if there is one, else
 prints what the dataset holds and exits 0.
 """
 
@@ -240,6 +241,7 @@ def check_stats(c, root, info, tables):
         return
     with open(path) as f:
         stats = json.load(f)
+    frames = sum(t.num_rows for t in tables.values())
     for k, ft in info["features"].items():
         if ft["dtype"] in ("video", "string"):
             continue
@@ -249,15 +251,70 @@ def check_stats(c, root, info, tables):
         want = (ft["shape"][2], 1, 1) if ft["dtype"] == "image" else tuple(ft["shape"])
         for x in ["min", "max", "mean", "std"]:
             c.that(np.shape(s[x]) == want, f"meta/stats.json: {k}.{x} has shape {np.shape(s[x])}, expected {want}")
-        c.that(s["count"] == [info["total_frames"]], f"meta/stats.json: {k}.count {s['count']} != [total_frames]")
+        c.that(s["count"] == [frames], f"meta/stats.json: {k}.count {s['count']}, the data holds {frames} frames")
         if ft["dtype"] not in ("image",):
             parts = [t.column(k).combine_chunks() for t in tables.values()]
             flat = np.concatenate([
                 (p.flatten() if pa.types.is_fixed_size_list(p.type) else p).to_numpy() for p in parts
-            ]).astype(np.float64).reshape(-1, *ft["shape"])
+            ]).astype(np.float64)
+            if not c.that(flat.size == frames * int(np.prod(ft["shape"])),
+                          f"data: column {k!r} holds {flat.size} values, not {ft['shape']} per frame"):
+                continue
+            flat = flat.reshape(-1, *ft["shape"])
             for x, f in [("min", np.min), ("max", np.max), ("mean", np.mean), ("std", np.std)]:
                 c.that(np.allclose(np.ravel(s[x]), np.ravel(f(flat, axis=0)), rtol=1e-5, atol=1e-9),
                        f"meta/stats.json: {k}.{x} is not the data's")
+
+
+def check_with_datasets(c, root, info):
+    """Load the frames, episodes and tasks as LeRobot's loader does (lerobot/datasets:
+    `get_hf_features_from_features`, `load_nested_dataset`, `load_tasks`), when Hugging
+    Face `datasets` and pandas are installed; returns what was done."""
+    try:
+        import tempfile
+
+        import datasets
+        import pandas as pd
+    except ImportError:
+        return "LeRobot-style loading not run (pip install datasets pandas pillow to run it)"
+    datasets.disable_progress_bars()
+    feats = {}
+    for k, ft in info["features"].items():
+        shape = tuple(ft["shape"])
+        if ft["dtype"] == "video":
+            continue
+        if ft["dtype"] == "image":
+            feats[k] = datasets.Image()
+        elif shape == (1,):
+            feats[k] = datasets.Value(dtype=ft["dtype"])
+        elif len(shape) == 1:
+            feats[k] = datasets.Sequence(length=shape[0], feature=datasets.Value(dtype=ft["dtype"]))
+        else:
+            feats[k] = getattr(datasets, f"Array{len(shape)}D")(shape=shape, dtype=ft["dtype"])
+    files = sorted(glob.glob(os.path.join(root, "data/*/*.parquet")))
+    with tempfile.TemporaryDirectory() as cache:
+        ds = datasets.Dataset.from_parquet(files, features=datasets.Features(feats), cache_dir=cache)
+        c.that(len(ds) == info["total_frames"], f"datasets: {len(ds)} frames, total_frames {info['total_frames']}")
+        last = ds[len(ds) - 1]
+        for k, ft in info["features"].items():
+            if ft["dtype"] == "image":
+                img = last[k]
+                h, w, ch = ft["shape"]
+                c.that(img.size == (w, h) and len(img.getbands()) == ch,
+                       f"datasets: {k} decodes as {img.mode} {img.size}, the feature says {ft['shape']}")
+        ep_files = sorted(glob.glob(os.path.join(root, "meta/episodes/*/*.parquet")))
+        eps = datasets.Dataset.from_parquet(ep_files, cache_dir=cache)
+        eps = eps.select_columns([k for k in eps.features if not k.startswith("stats/")])
+        c.that(len(eps) == info["total_episodes"], f"datasets: {len(eps)} episodes")
+        end = eps[len(eps) - 1]["dataset_to_index"]
+        c.that(end == len(ds), f"datasets: the last episode ends at {end}, the frames at {len(ds)}")
+    tasks = pd.read_parquet(os.path.join(root, "meta/tasks.parquet"))
+    tasks.index.name = "task"
+    first = tasks.iloc[int(last["task_index"])].name
+    c.that(isinstance(first, str) and int(tasks.loc[first].task_index) == int(last["task_index"]),
+           f"pandas: task {last['task_index']} reads back as {first!r}, not its text")
+    return (f"loaded as LeRobot does (datasets {datasets.__version__}, pandas {pd.__version__}): "
+            f"{len(ds)} frames, the last one's task {first!r}")
 
 
 def main():
@@ -276,6 +333,8 @@ def main():
         groups = sum(pq.ParquetFile(os.path.join(root, f)).num_row_groups for f in tables)
         c.that(groups == info["total_episodes"],
                f"data: {groups} row groups for {info['total_episodes']} episodes (LeRobot writes one per episode)")
+        if not c.problems:
+            loaded = check_with_datasets(c, root, info)
     for p in c.problems:
         print(f"problem: {p}")
     if c.problems:
@@ -286,6 +345,7 @@ def main():
           f"{info['total_frames']} frames at {info['fps']} fps, {info['total_tasks']} tasks, "
           f"{len(tables)} data files (pyarrow {pa.__version__})")
     print(f"features: {feats}")
+    print(loaded)
     print(f"every check passed ({c.passed} checks)")
     return 0
 
