@@ -5,10 +5,14 @@
 use std::collections::BTreeMap;
 
 use hal::{Mask, Vec3};
-use redress::demos::{read_episodes, write_episodes};
+#[cfg(feature = "lerobot")]
+use redress::demos::read_episodes;
+use redress::demos::write_episodes;
 use skills::detach::scratch::{DemoStep, Episode, Observation};
 
-use crate::common::{all, code, redress, stderr, stdout};
+#[cfg(feature = "lerobot")]
+use crate::common::stdout;
+use crate::common::{all, code, redress, stderr};
 
 fn episodes() -> Vec<Episode> {
     (0..3u64)
