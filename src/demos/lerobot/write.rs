@@ -279,7 +279,6 @@ pub fn export_with(
             stats: ep_stats,
         });
         total += n;
-        all.pngs.clear();
         all.t.extend(&f.t);
         all.state.extend(&f.state);
         all.action.extend(&f.action);
