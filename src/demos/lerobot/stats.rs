@@ -68,7 +68,7 @@ struct Summary {
 
 /// Statistics of a vector feature of `dims` values per frame, `values` frame after frame.
 pub fn of_vectors(values: &[f64], dims: usize) -> Stats {
-    let frames = if dims == 0 { 0 } else { values.len() / dims };
+    let frames = values.len().checked_div(dims).unwrap_or(0);
     let cols = (0..dims)
         .map(|d| {
             let mut col: Vec<f64> = values.iter().skip(d).step_by(dims).copied().collect();

@@ -82,7 +82,9 @@ fn common_format(dir: &Path, episodes: &[Episode]) -> Result<(u32, u32, u32), Le
         return Err(bad("no demonstrations to export".into()));
     };
     let fps = (1.0 / first.period_s).round();
-    if !(first.period_s > 0.0) || fps < 1.0 || (fps * first.period_s - 1.0).abs() > 1e-9 {
+    // NaN and non-positive steps fail the first test.
+    let positive = first.period_s > 0.0;
+    if !positive || fps < 1.0 || (fps * first.period_s - 1.0).abs() > 1e-9 {
         return Err(bad(format!(
             "episode 0's policy step is {} s: LeRobot's frame rate is a whole number of frames per second",
             first.period_s
