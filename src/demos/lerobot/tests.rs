@@ -239,3 +239,25 @@ fn a_dataset_without_redress_columns_reads_its_float32_values() {
     assert_ne!(a.force[2], b.force[2], "float32, not the exact value");
     assert_eq!(a.t, f64::from(0.1f32), "the timestamp, frame_index / fps");
 }
+
+#[test]
+fn corrupted_bytes_anywhere_in_the_parquet_files_give_an_error_or_the_data_never_a_panic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = exported(tmp.path());
+    for file in [
+        "data/chunk-000/file-000.parquet",
+        "meta/episodes/chunk-000/file-000.parquet",
+    ] {
+        let path = d.join(file);
+        let good = std::fs::read(&path).unwrap();
+        // About 150 places spread over the file, header, pages and footer alike.
+        for at in (0..good.len()).step_by(good.len() / 150 + 1) {
+            let mut bad = good.clone();
+            bad[at] ^= 0x5a;
+            std::fs::write(&path, &bad).unwrap();
+            let r = std::panic::catch_unwind(|| import(&d));
+            assert!(r.is_ok(), "{file}: a flipped byte at {at} panicked");
+        }
+        std::fs::write(&path, &good).unwrap();
+    }
+}
