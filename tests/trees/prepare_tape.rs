@@ -77,7 +77,10 @@ fn the_prepare_tape_tree_pulls_cuts_and_measures_a_strip_for_ten_seeds() {
         );
         // The gripper 40 mm out, the tape from the end to the pinch and over the blade:
         // the strip between them is about 185 − 48 mm (`trees/prepare_tape.ron`'s doc).
-        assert!((truth - 0.137).abs() < 0.003, "seed {seed}: strip {truth} m");
+        assert!(
+            (truth - 0.137).abs() < 0.003,
+            "seed {seed}: strip {truth} m"
+        );
         assert!(
             (length_mm / 1e3 - truth).abs() < 0.002,
             "seed {seed}: measured {length_mm} mm of {truth} m"

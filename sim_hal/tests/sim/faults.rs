@@ -139,13 +139,21 @@ fn a_link_that_comes_back_ends_the_fault_and_the_arm_holds_where_it_stopped() {
         sim.arm(ArmId::Hand).unwrap().health(),
         Health::Fault(_)
     ));
-    assert!(sim.arm(ArmId::Hand).unwrap().command(ArmCommand::Hold).is_err());
+    assert!(
+        sim.arm(ArmId::Hand)
+            .unwrap()
+            .command(ArmCommand::Hold)
+            .is_err()
+    );
     step_to(&mut sim, 0.3);
     let a = sim.arm(ArmId::Hand).unwrap();
     assert!(matches!(a.health(), Health::Ok), "{:?}", a.health());
     let held = a.state().tool;
     assert!((held.translation.vector - stopped.translation.vector).norm() < 1e-6);
-    assert!(a.command(ArmCommand::Hold).is_ok(), "it takes commands again");
+    assert!(
+        a.command(ArmCommand::Hold).is_ok(),
+        "it takes commands again"
+    );
 }
 
 #[test]

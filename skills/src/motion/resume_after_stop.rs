@@ -40,12 +40,12 @@ struct ResumeAfterStop {
 
 /// The first arm that reports a fault, and its reason.
 fn arm_down(cx: &mut Ctx<'_, Robot>) -> Option<(ArmId, String)> {
-    [ArmId::Hand, ArmId::Gripper].into_iter().find_map(|id| {
-        match cx.world.arm(id).ok()?.health() {
+    [ArmId::Hand, ArmId::Gripper]
+        .into_iter()
+        .find_map(|id| match cx.world.arm(id).ok()?.health() {
             Health::Fault(why) => Some((id, why)),
             Health::Ok | Health::Stale { .. } => None,
-        }
-    })
+        })
 }
 
 impl ResumeAfterStop {
@@ -62,7 +62,9 @@ impl ResumeAfterStop {
             return Ok(Status::Running);
         }
         if let Some((id, why)) = self.waited.take() {
-            cx.log(&format!("the {id:?} arm reports healthy again (it was: {why})"));
+            cx.log(&format!(
+                "the {id:?} arm reports healthy again (it was: {why})"
+            ));
         }
         let Some(stop) = cx.world.safety_fault() else {
             return Ok(Status::Success);
@@ -72,9 +74,10 @@ impl ResumeAfterStop {
                 cx.log(&format!("resumed after a transient stop ({stop})"));
                 Ok(Status::Success)
             }
-            Err(e) if late => Err(
-                Failure::new("safety", format!("the robot stays stopped: {e}")),
-            ),
+            Err(e) if late => Err(Failure::new(
+                "safety",
+                format!("the robot stays stopped: {e}"),
+            )),
             Err(_) => Ok(Status::Running),
         }
     }
