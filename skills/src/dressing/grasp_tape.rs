@@ -178,7 +178,7 @@ impl Aim {
     /// How far the test pull must go before the tape can pull back, m: the flap's length
     /// from the pinch to where it is still stuck when it swings loose, nothing otherwise.
     /// Found in `redress eval stress`: a roll turns until the flap leaves it almost
-    /// radially (`sim_hal::tape::feed`, the unwind test's geometry), so a 19 mm flap pinched
+    /// radially (the geometry of the standard unwind test, ASTM D3811), so a 19 mm flap pinched
     /// near its end hangs slack by most of its length, and a 6 mm pull felt nothing.
     fn slack(&self, cx: &Ctx<'_, Robot>) -> Result<f64, Failure> {
         match self {
