@@ -46,7 +46,7 @@ fn every_fault_in_the_leg_procedure_recovers_or_aborts_safely_and_loses_nothing(
         cells.extend(h.join().unwrap());
         cells
     });
-    assert_eq!(cells.len(), 12);
+    assert_eq!(cells.len(), 13);
     for cell in &cells {
         assert!(
             cell.verdict.passes(),
