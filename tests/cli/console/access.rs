@@ -1,7 +1,7 @@
 //! Access by role: what clinicians, designers and admins may do, each refusal a 403 page
 //! in plain words; and the admins' audit log, a page at a time.
 
-use super::server::{Server, USER, csrf, login, login_as, request};
+use super::server::{Server, USER, add_patient, csrf, login, login_as, request};
 
 fn server() -> Server {
     Server::with_users(
@@ -19,18 +19,7 @@ fn each_role_may_do_its_own_work_and_is_refused_the_rest_in_plain_words() {
         login_as(&s.addr, "ada"),
     );
     let token = |c: &str| csrf(&request(&s.addr, "GET", "/patients", Some(c), None).body);
-    let add = |c: &str, id: &str| {
-        request(
-            &s.addr,
-            "POST",
-            "/patients",
-            Some(c),
-            Some(&format!(
-                "csrf={}&pseudonym={id}&notes=&skin=normal",
-                token(c)
-            )),
-        )
-    };
+    let add = |c: &str, id: &str| add_patient(&s.addr, c, &token(c), id);
     assert_eq!(add(&ana, "P1").status, 303, "a clinician adds patients");
     assert_eq!(add(&ada, "P2").status, 303, "so does an admin");
     let refused = add(&dan, "P3");

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use fantoccini::{Client, ClientBuilder, Locator};
 
-use super::server::{PASSWORD, Server, USER, approve_gates, csrf, login, request};
+use super::server::{PASSWORD, Server, USER, add_patient, approve_gates, csrf, login, request};
 
 /// The admin of the whole-flow test, who reads the tree and the audit log afterwards.
 const ADMIN: &str = "ada";
@@ -374,13 +374,7 @@ fn browser_designer_view_recolours_the_tree_live_and_offers_the_replay_at_the_en
     // The clinician starts the leg over HTTP; the designer watches in the browser.
     let ana = login(&s.addr);
     let token = csrf(&request(&s.addr, "GET", "/patients", Some(&ana), None).body);
-    request(
-        &s.addr,
-        "POST",
-        "/patients",
-        Some(&ana),
-        Some(&format!("csrf={token}&pseudonym=P-300&notes=&skin=normal")),
-    );
+    add_patient(&s.addr, &ana, &token, "P-300");
     let r = request(
         &s.addr,
         "POST",

@@ -3,7 +3,9 @@
 
 use std::time::{Duration, Instant};
 
-use super::server::{Server, USER, approve_gates, csrf, events, login, login_as, request};
+use super::server::{
+    Server, USER, add_patient, approve_gates, csrf, events, login, login_as, request,
+};
 
 /// How many nodes of `page` are drawn in state `c`.
 fn drawn(page: &str, c: char) -> usize {
@@ -16,13 +18,7 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
     let cookie = login(&s.addr);
     let dan = login_as(&s.addr, "dan");
     let token = csrf(&request(&s.addr, "GET", "/patients", Some(&cookie), None).body);
-    request(
-        &s.addr,
-        "POST",
-        "/patients",
-        Some(&cookie),
-        Some(&format!("csrf={token}&pseudonym=P3&notes=&skin=normal")),
-    );
+    add_patient(&s.addr, &cookie, &token, "P3");
     let r = request(
         &s.addr,
         "POST",

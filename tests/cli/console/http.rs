@@ -2,7 +2,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::server::{Server, csrf, events, login, request};
+use super::server::{Server, add_patient, csrf, events, login, request};
 
 #[test]
 fn pages_and_events_need_a_login_and_posts_need_the_csrf_token() {
@@ -96,13 +96,7 @@ fn a_run_waits_at_each_gate_until_approved_and_stop_ends_it_with_a_safe_abort_on
     let s = Server::start("200");
     let cookie = login(&s.addr);
     let token = csrf(&request(&s.addr, "GET", "/patients", Some(&cookie), None).body);
-    request(
-        &s.addr,
-        "POST",
-        "/patients",
-        Some(&cookie),
-        Some(&format!("csrf={token}&pseudonym=P7&notes=&skin=normal")),
-    );
+    add_patient(&s.addr, &cookie, &token, "P7");
     let form = format!(
         "csrf={token}&procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30&check_pad=on&check_tape=on"
     );

@@ -1,20 +1,14 @@
 //! The preview before Start: the planned strips drawn with their reach, and bad input
 //! on it answered beside the field at fault.
 
-use super::server::{Server, csrf, login, request};
+use super::server::{Server, add_patient, csrf, login, request};
 
 /// A server with patient 1, and its session cookie.
 fn with_a_patient() -> (Server, String) {
     let s = Server::start("100");
     let cookie = login(&s.addr);
     let token = csrf(&request(&s.addr, "GET", "/patients", Some(&cookie), None).body);
-    let r = request(
-        &s.addr,
-        "POST",
-        "/patients",
-        Some(&cookie),
-        Some(&format!("csrf={token}&pseudonym=P1&notes=&skin=normal")),
-    );
+    let r = add_patient(&s.addr, &cookie, &token, "P1");
     assert_eq!(r.status, 303, "{}", r.body);
     (s, cookie)
 }

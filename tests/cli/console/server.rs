@@ -168,6 +168,19 @@ pub fn login_as(addr: &str, name: &str) -> String {
     c.split(';').next().expect("name=value").to_owned()
 }
 
+/// Add a patient `pseudonym` with normal skin, as `cookie`'s user with its CSRF `token`.
+pub fn add_patient(addr: &str, cookie: &str, token: &str, pseudonym: &str) -> Response {
+    request(
+        addr,
+        "POST",
+        "/patients",
+        Some(cookie),
+        Some(&format!(
+            "csrf={token}&pseudonym={pseudonym}&notes=&skin=normal"
+        )),
+    )
+}
+
 /// The CSRF token of a page.
 pub fn csrf(page: &str) -> String {
     page.split("name=\"csrf\" content=\"")
