@@ -244,7 +244,7 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
     if !browser_here("browser_whole_flow") {
         return;
     }
-    let _alone = crate::wall_clock();
+    let _alone = crate::one_browser();
     let s = Server::with_users("100", &[(USER, "clinician"), (ADMIN, "admin")]);
     let started = Instant::now();
     runtime().block_on(async {
@@ -312,7 +312,7 @@ fn browser_stop_mid_motion_runs_the_safe_abort_and_keeps_the_record() {
     if !browser_here("browser_stop_mid_motion") {
         return;
     }
-    let _alone = crate::wall_clock();
+    let _alone = crate::one_browser();
     let s = Server::start("100");
     let started = Instant::now();
     runtime().block_on(async {
@@ -346,7 +346,7 @@ fn browser_pages_refuse_access_without_a_login() {
     if !browser_here("browser_refuses_without_login") {
         return;
     }
-    let _alone = crate::wall_clock();
+    let _alone = crate::one_browser();
     let s = Server::start("100");
     runtime().block_on(async {
         let b = browser().await;
@@ -368,7 +368,7 @@ fn browser_designer_view_recolours_the_tree_live_and_offers_the_replay_at_the_en
     if !browser_here("browser_designer_live") {
         return;
     }
-    let _alone = crate::wall_clock();
+    let _alone = crate::one_browser();
     let s = Server::with_users("100", &[(USER, "clinician"), ("dan", "designer")]);
     let started = Instant::now();
     // The clinician starts the leg over HTTP; the designer watches in the browser.

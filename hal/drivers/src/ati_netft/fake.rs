@@ -17,6 +17,12 @@ use hal::types::Wrench;
 
 use super::protocol::{Calibration, Command, Record, Request, decode_request};
 
+/// Behind the schedule by more than this, the machine was busy: the stream carries on at
+/// its rate from now instead of sending the missed records in one burst. Sleeps on a
+/// loaded virtual machine overshoot by 0.2 ms and more, several of the 143 µs periods of
+/// 7000 records/s, so the margin is a time, not a number of periods.
+const FAR_BEHIND: Duration = Duration::from_millis(20);
+
 /// How fast the fake streams.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Pacing {
@@ -371,7 +377,7 @@ fn step(socket: &UdpSocket, st: &mut State, paced: bool) -> Step {
         stream.due += period;
         // Fallen far behind (the machine was busy): carry on at the rate from now
         // instead of catching up in a burst the real device would never send.
-        if now.saturating_duration_since(stream.due) > 10 * period {
+        if now.saturating_duration_since(stream.due) > FAR_BEHIND {
             stream.due = now + period;
         }
     }

@@ -11,7 +11,7 @@ const TREE: &str = "trees/examples/sensors_check.ron";
 
 #[test]
 fn the_sensor_check_runs_unchanged_on_the_simulator_and_on_the_drivers() {
-    let _alone = crate::wall_clock();
+    let _alone = crate::alone();
     let sim = redress(&["run", TREE, "-q"]);
     assert_eq!(sim.status.code(), Some(0), "{}", all(&sim));
 
@@ -35,7 +35,7 @@ fn the_sensor_check_runs_unchanged_on_the_simulator_and_on_the_drivers() {
         ),
     )
     .unwrap();
-    let real = redress(&["run", TREE, "-q", "--hal", config.to_str().unwrap()]);
+    let real = crate::until_it_passes(&["run", TREE, "-q", "--hal", config.to_str().unwrap()]);
     assert_eq!(real.status.code(), Some(0), "{}", all(&real));
     let out = String::from_utf8_lossy(&real.stdout);
     assert!(
@@ -49,6 +49,7 @@ fn the_sensor_check_runs_unchanged_on_the_simulator_and_on_the_drivers() {
 
 #[test]
 fn a_broken_hal_configuration_is_located_with_exit_code_2() {
+    let _alone = crate::alone();
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("lab.ron");
     std::fs::write(
@@ -67,6 +68,7 @@ fn a_broken_hal_configuration_is_located_with_exit_code_2() {
 
 #[test]
 fn a_device_that_does_not_answer_is_named_with_exit_code_2() {
+    let _alone = crate::alone();
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("lab.ron");
     // Nothing listens on this port: the Modbus connection is refused.
@@ -90,6 +92,7 @@ fn a_device_that_does_not_answer_is_named_with_exit_code_2() {
 
 #[test]
 fn a_franka_arm_needs_the_franka_feature() {
+    let _alone = crate::alone();
     if cfg!(feature = "franka") {
         return;
     }

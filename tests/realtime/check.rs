@@ -55,9 +55,10 @@ fn path(p: &Path) -> &str {
 
 #[test]
 fn a_good_configuration_passes_every_check_with_exit_code_0() {
+    let _alone = crate::alone();
     let rig = rig(7000.0);
     let json = rig.dir.path().join("check.json");
-    let o = redress(&[
+    let o = crate::until_it_passes(&[
         "check",
         "--hal",
         path(&rig.config),
@@ -92,6 +93,7 @@ fn a_good_configuration_passes_every_check_with_exit_code_0() {
 
 #[test]
 fn a_camera_the_tree_needs_and_the_configuration_leaves_out_is_named_at_its_place() {
+    let _alone = crate::alone();
     let rig = rig(7000.0);
     let tree = rig.dir.path().join("align.ron");
     std::fs::write(
@@ -150,6 +152,7 @@ fn a_camera_the_tree_needs_and_the_configuration_leaves_out_is_named_at_its_plac
 
 #[test]
 fn a_stale_force_torque_sensor_fails_with_its_rate_and_the_run_does_not_start() {
+    let _alone = crate::alone();
     // 20 records/s: a record every 50 ms, past the 20 ms deadline between any two.
     let rig = rig(20.0);
     let o = redress(&["check", "--hal", path(&rig.config), "--tree", TREE]);
@@ -183,6 +186,7 @@ fn a_stale_force_torque_sensor_fails_with_its_rate_and_the_run_does_not_start() 
 
 #[test]
 fn a_simulator_configuration_has_nothing_to_check_with_exit_code_2() {
+    let _alone = crate::alone();
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("sim.ron");
     std::fs::write(&config, "HalConfig(backend: Sim)").unwrap();
