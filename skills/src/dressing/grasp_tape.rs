@@ -5,10 +5,13 @@
 //!    flap at `depth_mm` from the tape's end, then down onto it at 5 mm/s.
 //! 2. Thumb and index close to `angle` with a force limit of `force` N.
 //! 3. No pinch force (the fingers closed on nothing): `miss`.
-//! 4. The test pull: the hand pulls along `normal` at 2 mm/s, at most `pull_mm` (more by
-//!    the flap's length beyond the pinch, `lifted_mm` − `depth_mm`, when it is `loose`: on a
-//!    roll that turns, the pull must first draw the flap taut) (the F/T
-//!    was zeroed above the flap, in free air). As soon as the F/T (averaged over ≈ 20 ms,
+//! 4. The test pull: the hand pulls along `normal` at 2 mm/s, at most `pull_mm` more than
+//!    the flap's length beyond the pinch (`lifted_mm` − `depth_mm`), for a flap is not
+//!    always taut, or pulling back along `normal` (the F/T was zeroed above the flap, in
+//!    free air). On a roll that turns, it swings loose and hangs slack by most of its
+//!    length. On skin it is taut, but runs nearly along the surface (on a convex heel, below
+//!    the end's tangent plane), so it pulls back mostly across `normal` until the pull has
+//!    raised it. As soon as the F/T (averaged over ≈ 20 ms,
 //!    `sensing::ft::Averaged`) feels the tape pull the hand back with `min_pull_force` N,
 //!    the arm stops and holds still for 100 ms: a held flap is stiff (E·h·b/L ≈ 10 kN/m
 //!    for 25 mm of Micropore), and pulled on for the whole `pull_mm` it would pull harder
@@ -124,8 +127,6 @@ bt_core::leaf_ports! {
         lifted_mm: in f64, required, unit("mm"), range(0.0..=1000.0);
         /// Pinch this far from the end.
         depth_mm: in f64 = 3.0, unit("mm"), range(1.0..=50.0);
-        /// The flap swings loose: it lies on a roll that turns freely on its spindle.
-        loose: in bool = false;
     }
 }
 
@@ -175,17 +176,18 @@ impl Aim {
         }
     }
 
-    /// How far the test pull must go before the tape can pull back, m: the flap's length
-    /// from the pinch to where it is still stuck when it swings loose, nothing otherwise.
-    /// Found in `redress eval stress`: a roll turns until the flap leaves it almost
-    /// radially (the geometry of the standard unwind test, ASTM D3811), so a 19 mm flap pinched
-    /// near its end hangs slack by most of its length, and a 6 mm pull felt nothing.
+    /// How far the test pull may have to go before the tape pulls back along `normal`, m:
+    /// the flap's length from the pinch to where it is still stuck, nothing for a tail.
+    /// Both found in `redress eval stress`. A roll turns until the flap leaves it almost
+    /// radially (the geometry of the standard unwind test, ASTM D3811), so a 19 mm flap
+    /// pinched near its end hangs slack, and a 6 mm pull felt nothing. On the heel a 22 mm
+    /// flap pulled 3 mm along the end's normal pulled back with 0.05–0.19 N along it (5 of
+    /// 1000 trials). The pull stops as soon as it feels the tape, so a taut flap is pulled
+    /// no further than before.
     fn slack(&self, cx: &Ctx<'_, Robot>) -> Result<f64, Failure> {
         match self {
-            Aim::Flap(p) if p.loose(cx)? => {
-                Ok((p.lifted_mm(cx)? - p.depth_mm(cx)?).max(0.0) * 1e-3)
-            }
-            Aim::Flap(_) | Aim::Tail(_) => Ok(0.0),
+            Aim::Flap(p) => Ok((p.lifted_mm(cx)? - p.depth_mm(cx)?).max(0.0) * 1e-3),
+            Aim::Tail(_) => Ok(0.0),
         }
     }
 }
@@ -462,8 +464,8 @@ pub fn manifest() -> NodeManifest {
     NodeManifest::action(
         NAME,
         "Pinches the flap a nail lifted (thumb and index, to `angle` with `force` N), \
-         `depth_mm` from the tape's end, and checks the grasp with a `pull_mm` pull (longer \
-         by the flap's slack when it is `loose`) that must feel `min_pull_force`. Fails with `miss` (nothing between the fingers) or \
+         `depth_mm` from the tape's end, and checks the grasp with a pull of at most `pull_mm` \
+         beyond the flap's length that must feel `min_pull_force`. Fails with `miss` (nothing between the fingers) or \
          `slip` (the flap came out, or nothing pulls back).",
     )
     .failure("miss", "thumb and index closed on nothing: no tape between them")

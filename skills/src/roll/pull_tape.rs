@@ -3,8 +3,8 @@
 //! The hand's tool moves `length_mm` along `direction` at `speed_mm_s` under position
 //! control (the roll turns on its spindle and the tape unwinds). Given `from` (the tape's
 //! end as it lay on the roll), the pull ends `length_mm` beyond it along `direction`
-//! instead, however far the grasp's test pull already drew the tape out: a loose flap's
-//! test pull takes up its slack (GraspTape's `loose`), and counted on top of it the strip
+//! instead, however far the grasp's test pull already drew the tape out: a flap's test pull
+//! may take up its slack (GraspTape), and counted on top of it the strip
 //! came out longer by that slack (up to 14 mm over the tree tests' bound in
 //! `redress eval stress`). At the end the F/T
 //! sensor must feel the tape pull back with at least `min_tension` N and the pinch must
