@@ -4,12 +4,6 @@
 //! along·distance_mm` on the span (e.g. from the tape's end on the roll, out along the
 //! span), tool z down and x along the span, and closes with `force` N, giving the fingers
 //! half a second: the strip's far end for the cut, and later for placement.
-//!
-//! Without `along`, the span is taken to run from `from` straight to where the hand's pad
-//! pinches the tape (its arm's measured pose): a pulled tape is taut and straight. The
-//! direction the pull was commanded along is not enough: found in `redress eval
-//! stress`, a tail pinched a few millimetres aside ran 3–4° off it, and 40 mm out the
-//! gripper closed beside the tape (2 of 1000 heel trials, `no_tape` at the cut).
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -22,7 +16,6 @@ use crate::Robot;
 use crate::checks::point;
 use crate::fail;
 use crate::motion::straight::{hold_on_halt, progress, straight, transit};
-use crate::tape::measure_tape::grip_point;
 
 /// Node type name in tree files.
 pub const NAME: &str = "GripSpan";
@@ -45,8 +38,8 @@ bt_core::leaf_ports! {
     struct Ports {
         /// Where the span starts [x, y, z].
         from: in Arc<[f64]>, required, unit("m"), check(point -> Vec3);
-        /// The span's direction (default: from `from` towards the hand's pinch).
-        along: in Arc<[f64]>, if_written, check(point -> Vec3);
+        /// The span's direction.
+        along: in Arc<[f64]>, required, check(point -> Vec3);
         /// How far along the span to grip.
         distance_mm: in f64 = 0.0, unit("mm"), range(0.0..=500.0);
         /// Grasp force.
@@ -63,16 +56,11 @@ impl Leaf<Robot> for GripSpan {
     fn on_start(&mut self, cx: &mut Ctx<'_, Robot>) -> NodeResult {
         self.phase = None;
         let from = self.ports.from(cx)?;
-        let along = match self.ports.along(cx)? {
-            Some(a) => a
-                .try_normalize(1e-9)
-                .ok_or_else(|| Failure::port("along", "must not be zero"))?,
-            None => (grip_point(cx.world, ArmId::Hand)? - from)
-                .try_normalize(1e-9)
-                .ok_or_else(|| {
-                    Failure::port("from", "is where the hand pinches: no span to take")
-                })?,
-        };
+        let along = self
+            .ports
+            .along(cx)?
+            .try_normalize(1e-9)
+            .ok_or_else(|| Failure::port("along", "must not be zero"))?;
         let at = from + along * self.ports.distance_mm(cx)? * 1e-3;
         self.ports.force(cx)?;
         let z = -Vec3::z();
@@ -149,8 +137,7 @@ pub fn manifest() -> NodeManifest {
     NodeManifest::action(
         NAME,
         "The gripper takes the tape span at `from` + `along`·`distance_mm` (pads from \
-         above, x along the span; without `along`, towards where the hand pinches the tape) \
-         and closes with `force` N.",
+         above, x along the span) and closes with `force` N.",
     )
     .failure("not_closed", "the gripper did not close on the span")
     .failures([
