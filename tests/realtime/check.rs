@@ -2,52 +2,11 @@
 //! loopback (an ATI Net F/T and an RH56 hand over Modbus-TCP), and `redress run --hal`
 //! refusing to start when it fails.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::common::{all, code, redress, stderr, stdout};
 
-use hal_drivers::ati_netft::{FakeNetFt, FakeOptions, Pacing};
-use hal_drivers::rh56::{FakeHand, FakeServer};
-
-const TREE: &str = "trees/examples/sensors_check.ron";
-
-/// A fake F/T streaming at `rate` records/s and a fake hand, and a configuration of the
-/// two (the longest F/T deadline, 20 ms: the fakes share 2 cores with other tests).
-struct Rig {
-    ft: FakeNetFt,
-    hand: FakeHand,
-    _server: FakeServer,
-    dir: tempfile::TempDir,
-    config: PathBuf,
-}
-
-fn rig(rate: f64) -> Rig {
-    let ft = FakeNetFt::start(FakeOptions {
-        pacing: Pacing::Rate(rate),
-        ..FakeOptions::default()
-    })
-    .unwrap();
-    let hand = FakeHand::new(1);
-    let server = hand.serve_modbus_tcp().unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let config = dir.path().join("lab.ron");
-    std::fs::write(
-        &config,
-        format!(
-            "HalConfig(\n  backend: Real,\n  force_deadline_ms: Some(20.0),\n  force_torque: Some(NetFt(address: \"{}\", counts_per_force: 1000000.0, counts_per_torque: 1000000.0)),\n  hand: Some(Rh56Modbus(address: \"{}\", id: 1)),\n)\n",
-            ft.address(),
-            server.local_addr().unwrap()
-        ),
-    )
-    .unwrap();
-    Rig {
-        ft,
-        hand,
-        _server: server,
-        dir,
-        config,
-    }
-}
+use crate::rig::{TREE, rig};
 
 fn path(p: &Path) -> &str {
     p.to_str().unwrap()

@@ -12,6 +12,7 @@ mod common;
 
 mod check;
 mod real_hal;
+mod rig;
 
 /// Held by every test here for its whole length: one at a time.
 static ALONE: std::sync::Mutex<()> = std::sync::Mutex::new(());

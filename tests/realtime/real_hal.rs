@@ -4,10 +4,7 @@
 
 use crate::common::{all, redress};
 
-use hal_drivers::ati_netft::{FakeNetFt, FakeOptions, Pacing};
-use hal_drivers::rh56::FakeHand;
-
-const TREE: &str = "trees/examples/sensors_check.ron";
+use crate::rig::{TREE, rig};
 
 #[test]
 fn the_sensor_check_runs_unchanged_on_the_simulator_and_on_the_drivers() {
@@ -15,27 +12,9 @@ fn the_sensor_check_runs_unchanged_on_the_simulator_and_on_the_drivers() {
     let sim = redress(&["run", TREE, "-q"]);
     assert_eq!(sim.status.code(), Some(0), "{}", all(&sim));
 
-    // The Axia80 streams at 7 kHz. The fake shares this 2-core machine with the tests
-    // around it, so the run allows the configuration's longest F/T deadline (20 ms).
-    let ft = FakeNetFt::start(FakeOptions {
-        pacing: Pacing::Rate(7000.0),
-        ..FakeOptions::default()
-    })
-    .unwrap();
-    let hand = FakeHand::new(1);
-    let server = hand.serve_modbus_tcp().unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let config = dir.path().join("lab.ron");
-    std::fs::write(
-        &config,
-        format!(
-            "HalConfig(\n  backend: Real,\n  force_deadline_ms: Some(20.0),\n  force_torque: Some(NetFt(address: \"{}\", counts_per_force: 1000000.0, counts_per_torque: 1000000.0)),\n  hand: Some(Rh56Modbus(address: \"{}\", id: 1)),\n)\n",
-            ft.address(),
-            server.local_addr().unwrap()
-        ),
-    )
-    .unwrap();
-    let real = crate::until_it_passes(&["run", TREE, "-q", "--hal", config.to_str().unwrap()]);
+    // The Axia80 streams at 7 kHz; the configuration allows the longest F/T deadline.
+    let rig = rig(7000.0);
+    let real = crate::until_it_passes(&["run", TREE, "-q", "--hal", rig.config.to_str().unwrap()]);
     assert_eq!(real.status.code(), Some(0), "{}", all(&real));
     let out = String::from_utf8_lossy(&real.stdout);
     assert!(
@@ -43,8 +22,8 @@ fn the_sensor_check_runs_unchanged_on_the_simulator_and_on_the_drivers() {
         "{out}"
     );
     // The pinch reached the fake hand, which ended open again.
-    assert_eq!(hand.angle_targets(), [1000; 6]);
-    assert!(ft.sent() > 0);
+    assert_eq!(rig.hand.angle_targets(), [1000; 6]);
+    assert!(rig.ft.sent() > 0);
 }
 
 #[test]
