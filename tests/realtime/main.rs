@@ -23,9 +23,10 @@ pub(crate) fn alone() -> std::sync::MutexGuard<'static, ()> {
 }
 
 /// How many times a check that must pass is tried. A virtual machine can stall a fake's
-/// thread for longer than the F/T's 20 ms deadline (measured: 20.2 and 21.9 ms gaps in 2
-/// of 11 otherwise idle runs), and the preflight rightly fails on one such gap. A broken
-/// driver or preflight fails every attempt.
+/// thread for longer than the F/T's 20 ms deadline (measured on an otherwise idle
+/// machine: 4 of 11 runs of this binary failed once, two of them on 20.2 and 21.9 ms
+/// gaps), and the preflight rightly fails on one such gap. A broken driver or preflight
+/// fails every attempt.
 const ATTEMPTS: usize = 3;
 
 /// Run `redress ARGS` until it exits 0, at most [`ATTEMPTS`] times; the last output.

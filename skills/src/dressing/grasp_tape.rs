@@ -6,9 +6,9 @@
 //! 2. Thumb and index close to `angle` with a force limit of `force` N.
 //! 3. No pinch force (the fingers closed on nothing): `miss`.
 //! 4. The test pull: the hand pulls along `normal` at 2 mm/s, at most `pull_mm` more than
-//!    the flap's length beyond the pinch (`lifted_mm` − `depth_mm`), for a flap is not
-//!    always taut, or pulling back along `normal` (the F/T was zeroed above the flap, in
-//!    free air). On a roll that turns, it swings loose and hangs slack by most of its
+//!    the flap's length beyond the pinch (`lifted_mm` − `depth_mm`): a flap does not
+//!    always pull back along `normal` at once (the F/T was zeroed above the flap, in free
+//!    air). On a roll that turns, it swings loose and hangs slack by most of its
 //!    length. On skin it is taut, but runs nearly along the surface (on a convex heel, below
 //!    the end's tangent plane), so it pulls back mostly across `normal` until the pull has
 //!    raised it. As soon as the F/T (averaged over ≈ 20 ms,

@@ -375,8 +375,6 @@ fn step(socket: &UdpSocket, st: &mut State, paced: bool) -> Step {
         }
         let period = Duration::from_secs_f64(1.0 / hz.max(1e-3));
         stream.due += period;
-        // Fallen far behind (the machine was busy): carry on at the rate from now
-        // instead of catching up in a burst the real device would never send.
         if now.saturating_duration_since(stream.due) > FAR_BEHIND {
             stream.due = now + period;
         }
