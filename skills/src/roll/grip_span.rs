@@ -1,9 +1,10 @@
 //! GripSpan: the gripper takes the tape span between the hand and the roll.
 //!
-//! The gripper opens, its arm brings the pads from 3 cm above to the point `from +
-//! along·distance_mm` on the span (e.g. from the tape's end on the roll, out along the
-//! span), tool z down and x along the span, and closes with `force` N, giving the fingers
-//! half a second: the strip's far end for the cut, and later for placement.
+//! The gripper opens, its arm brings the pads from 3 cm above to the point `distance_mm`
+//! from `from` (e.g. the tape's end on the roll) on the line from `from` to the hand's
+//! pinch, where the span runs, tool z down and x along `along`, and closes with `force`
+//! N, giving the fingers half a second: the strip's far end for the cut, and later for
+//! placement.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -40,7 +41,7 @@ bt_core::leaf_ports! {
         from: in Arc<[f64]>, required, unit("m"), check(point -> Vec3);
         /// The span's direction.
         along: in Arc<[f64]>, required, check(point -> Vec3);
-        /// How far along the span to grip.
+        /// How far from `from` towards the hand's pinch to grip.
         distance_mm: in f64 = 0.0, unit("mm"), range(0.0..=500.0);
         /// Grasp force.
         force: in f64 = 20.0, unit("N"), range(1.0..=70.0);
@@ -61,7 +62,12 @@ impl Leaf<Robot> for GripSpan {
             .along(cx)?
             .try_normalize(1e-9)
             .ok_or_else(|| Failure::port("along", "must not be zero"))?;
-        let at = from + along * self.ports.distance_mm(cx)? * 1e-3;
+        // The span runs straight from `from` to the hand's pinch, whichever way the pull
+        // went: a pull a few degrees off `along` would leave a point along `along` off the
+        // tape by that angle times the distance (the heel's cuts that found no tape).
+        let pinch = crate::tape::measure_tape::grip_point(cx.world, ArmId::Hand)?;
+        let span = (pinch - from).try_normalize(1e-6).unwrap_or(along);
+        let at = from + span * self.ports.distance_mm(cx)? * 1e-3;
         self.ports.force(cx)?;
         let z = -Vec3::z();
         let x = (along - z * along.dot(&z))
@@ -136,8 +142,8 @@ impl Leaf<Robot> for GripSpan {
 pub fn manifest() -> NodeManifest {
     NodeManifest::action(
         NAME,
-        "The gripper takes the tape span at `from` + `along`·`distance_mm` (pads from \
-         above, x along the span) and closes with `force` N.",
+        "The gripper takes the tape span `distance_mm` from `from` on the line to the \
+         hand's pinch (pads from above, x along `along`) and closes with `force` N.",
     )
     .failure("not_closed", "the gripper did not close on the span")
     .failures([
