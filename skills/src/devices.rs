@@ -65,7 +65,11 @@ pub const LEAF_DEVICES: &[(&str, &[Uses])] = &[
         dressing::grasp_tape::NAME,
         &[Needs(HandArm), Needs(Hand), Needs(ForceTorque)],
     ),
-    (roll::grip_span::NAME, &[Needs(GripperArm), Needs(Gripper)]),
+    // It grips on the line to the hand's pinch, so it reads the hand arm's pose.
+    (
+        roll::grip_span::NAME,
+        &[Needs(HandArm), Needs(GripperArm), Needs(Gripper)],
+    ),
     (
         tape::measure_tape::NAME,
         &[Needs(HandArm), Needs(GripperArm)],
