@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use bt_core::Range;
+use bt_core::{BuildError, Input, Range};
 use hal::{ArmId, Vec3};
 
 /// A force a skill presses with or waits for, N: above 0 and at most the highest
@@ -27,6 +27,43 @@ pub(crate) const SKIN_LOAD: Range = Range::new(0.0, 20.0)
 pub(crate) const FORCE_LIMIT: Range = Range::new(0.0, hal::safety::HIGHEST_REGION_LIMIT)
     .excluding_min()
     .named("a force limit");
+
+/// Refuse, when a tree loads, a force a skill presses with or waits for that the
+/// envelope would stop before it is reached: `force` at or above the limit the node runs
+/// under, its `limit` port when the file gives one, else the envelope's base limit (which
+/// holds while a skill raises none). A port bound to a key is left to the envelope at
+/// run time, which also caps the limit by the region and the operator's ceiling.
+pub(crate) fn force_below_limit(
+    force: &Input<f64>,
+    limit: Option<&Input<f64>>,
+) -> Result<(), BuildError> {
+    let Some(&f) = force.literal() else {
+        return Ok(());
+    };
+    let given = limit.filter(|l| l.is_set());
+    let (cap, whose) = match given.map(|l| (l.literal(), l.name())) {
+        Some((Some(&l), name)) => (l, format!("the node's `{name}`")),
+        Some((None, _)) => return Ok(()),
+        None => (
+            hal::safety::BASE_FORCE_LIMIT,
+            match limit {
+                Some(l) => format!("the envelope's base limit: `{}` is not set", l.name()),
+                None => "the envelope's base limit, which this node does not raise".into(),
+            },
+        ),
+    };
+    if f < cap {
+        return Ok(());
+    }
+    Err(BuildError::port(
+        force.name(),
+        format!(
+            "port '{}': {f} N would never be reached: the envelope stops the arm at {cap} N \
+             ({whose})",
+            force.name()
+        ),
+    ))
+}
 
 /// A tool speed near skin, mm/s: in (0, 100].
 pub(crate) const SLOW_SPEED: Range = Range::new(0.0, 100.0).excluding_min().named("a speed");

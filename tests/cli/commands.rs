@@ -429,6 +429,57 @@ fn a_force_limit_above_every_regions_is_refused_where_the_tree_asks_for_it() {
 }
 
 #[test]
+fn a_force_the_nodes_own_limit_would_stop_is_refused_where_the_tree_asks_for_it() {
+    let touch = format!("{}/trees/touch_leg.ron", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&touch).unwrap();
+    // The guarded lower sets no limit of its own: it runs under the envelope's base 10 N.
+    let (_d, path) = tree_file(
+        "t.ron",
+        &text.replace("\"until_force\": 2.0,", "\"until_force\": 12.0,"),
+    );
+    let o = redress(&["validate", s(&path)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("12 N would never be reached: the envelope stops the arm at 10 N (the envelope's base limit: `force_limit` is not set)"),
+        "{err}"
+    );
+    let line = text
+        .lines()
+        .position(|l| l.contains("\"until_force\""))
+        .unwrap()
+        + 1;
+    assert!(
+        err.contains(&format!("t.ron:{line}:")),
+        "at the value: {err}"
+    );
+    // Its own limit, when given, is the one the force must stay under.
+    let (_d, path) = tree_file(
+        "t.ron",
+        &text.replace(
+            "\"until_force\": 2.0,",
+            "\"until_force\": 12.0, \"force_limit\": 15.0,",
+        ),
+    );
+    let o = redress(&["validate", s(&path)]);
+    assert_eq!(code(&o), 0, "under its own 15 N: {}", all(&o));
+    let (_d, path) = tree_file(
+        "t.ron",
+        &text.replace(
+            "\"until_force\": 2.0,",
+            "\"until_force\": 15.0, \"force_limit\": 15.0,",
+        ),
+    );
+    let o = redress(&["validate", s(&path)]);
+    assert_eq!(code(&o), 2, "{}", all(&o));
+    assert!(
+        stderr(&o).contains("stops the arm at 15 N (the node's `force_limit`)"),
+        "{}",
+        all(&o)
+    );
+}
+
+#[test]
 fn fragile_skin_caps_the_procedures_force_limits_at_its_ceiling() {
     let o = redress(&["run", "leg", "--fragile-skin", "--no-record", "-q"]);
     assert_eq!(code(&o), 0, "{}", all(&o));

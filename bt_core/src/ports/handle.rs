@@ -50,6 +50,14 @@ impl<T> Input<T> {
     pub fn is_set(&self) -> bool {
         !matches!(self.source, Source::Unset)
     }
+    /// The value the tree file wrote (or the port's default), when it is not a key: for
+    /// checks across ports a node makes when it is built.
+    pub fn literal(&self) -> Option<&T> {
+        match &self.source {
+            Source::Literal(v) => Some(v),
+            _ => None,
+        }
+    }
 }
 
 impl<T> AsRef<Input<T>> for Input<T> {

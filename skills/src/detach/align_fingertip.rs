@@ -28,7 +28,7 @@ use hal::{ArmCommand, ArmId, CameraId, Motion, Pose, Vec3};
 use nalgebra::{Rotation3, UnitQuaternion};
 
 use crate::Robot;
-use crate::checks::{FORCE, MM_PER_M, metres, point};
+use crate::checks::{FORCE, MM_PER_M, force_below_limit, metres, point};
 use crate::fail;
 use crate::motion::lean::{LEAN, leaned};
 use crate::motion::straight::{hold_on_halt, progress, straight, transit};
@@ -403,9 +403,8 @@ pub fn manifest() -> NodeManifest {
 /// Register AlignFingertip.
 pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
     r.register(manifest(), |p| {
-        Ok(AlignFingertip {
-            ports: Ports::bind(p)?,
-            phase: None,
-        })
+        let ports = Ports::bind(p)?;
+        force_below_limit(&ports.contact_force, None)?;
+        Ok(AlignFingertip { ports, phase: None })
     })
 }

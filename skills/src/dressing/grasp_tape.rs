@@ -146,8 +146,8 @@ bt_core::leaf_ports! {
     struct Ports {
         /// Thumb and index closing angle (0 closed).
         angle: in i64 = 0, unit("hand units"), range(0..=1000);
-        /// Pinch force limit.
-        force: in f64 = 4.0, unit("N"), range(0.1..=10.0);
+        /// Pinch force limit (at most the envelope's pinch limit, which would clamp more).
+        force: in f64 = 4.0, unit("N"), range(0.1..=hal::safety::PINCH_LIMIT);
         /// Test pull.
         pull_mm: in f64 = 3.0, unit("mm"), range(0.5..=20.0);
         /// Least force the test pull must feel.

@@ -14,7 +14,9 @@ use hal::{ArmCommand, ArmId, CartesianTrajectory, ControlMode, Motion, Pose, Sto
 use nalgebra::{Translation3, UnitQuaternion};
 
 use crate::Robot;
-use crate::checks::{ARMS, FORCE, FORCE_LIMIT, MM_PER_M, arm_id, arm_name, metres, point};
+use crate::checks::{
+    ARMS, FORCE, FORCE_LIMIT, MM_PER_M, arm_id, arm_name, force_below_limit, metres, point,
+};
 use crate::fail;
 use crate::motion::reach::fit;
 
@@ -292,8 +294,10 @@ pub fn manifest() -> NodeManifest {
 /// Register MoveTo.
 pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
     r.register(manifest(), |p| {
+        let ports = Ports::bind(p)?;
+        force_below_limit(&ports.until_force, Some(&ports.force_limit))?;
         Ok(MoveTo {
-            ports: Ports::bind(p)?,
+            ports,
             active: None,
         })
     })

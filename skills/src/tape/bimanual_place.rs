@@ -27,7 +27,9 @@ use nalgebra::Translation3;
 
 use super::strategy::{DEFAULT_BASELINE_FORCE, DEFAULT_RESIDUAL, NAMES, Strategy};
 use crate::Robot;
-use crate::checks::{FORCE, FORCE_LIMIT, MM_PER_M, arm_name, direction, metres, point};
+use crate::checks::{
+    FORCE, FORCE_LIMIT, MM_PER_M, arm_name, direction, force_below_limit, metres, point,
+};
 use crate::fail;
 use crate::motion::lean::{LEAN, leaned};
 use crate::motion::path::{Turn, approach_turning, retreat};
@@ -504,10 +506,9 @@ pub fn manifest() -> NodeManifest {
 /// Register BimanualPlace.
 pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
     r.register(manifest(), |p| {
-        Ok(BimanualPlace {
-            ports: Ports::bind(p)?,
-            job: None,
-        })
+        let ports = Ports::bind(p)?;
+        force_below_limit(&ports.baseline_force, Some(&ports.force_limit))?;
+        Ok(BimanualPlace { ports, job: None })
     })
 }
 

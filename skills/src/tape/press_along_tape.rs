@@ -20,7 +20,8 @@ use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 
 use crate::Robot;
 use crate::checks::{
-    ARMS, FORCE, FORCE_LIMIT, MM_PER_M, SLOW_SPEED, arm_id, arm_name, metres, point,
+    ARMS, FORCE, FORCE_LIMIT, MM_PER_M, SLOW_SPEED, arm_id, arm_name, force_below_limit, metres,
+    point,
 };
 use crate::fail;
 use crate::motion::move_to::{IMPEDANCE_STIFFNESS, impedance_mode};
@@ -312,8 +313,10 @@ pub fn manifest() -> NodeManifest {
 /// Register PressAlongTape.
 pub fn register(r: &mut Registry<Robot>) -> Result<(), RegistryError> {
     r.register(manifest(), |p| {
+        let ports = Ports::bind(p)?;
+        force_below_limit(&ports.force, Some(&ports.force_limit))?;
         Ok(PressAlongTape {
-            ports: Ports::bind(p)?,
+            ports,
             pressing: None,
         })
     })
