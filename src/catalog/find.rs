@@ -62,6 +62,16 @@ pub fn find(explicit: Option<&Path>) -> Result<PathBuf, CatalogNotFound> {
     }
 }
 
+/// The folder a catalog file is in, which holds the trees it names and their tests: where
+/// `redress test` and `redress coverage --from-tests` look when given no paths, so that
+/// they find the shipped tests wherever the catalog was found.
+pub fn folder(catalog: &Path) -> PathBuf {
+    match catalog.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 /// The default places, in the order they are tried, for a binary at `exe`.
 fn candidates(exe: Option<&Path>) -> Vec<PathBuf> {
     let mut out = vec![PathBuf::from(DEFAULT_PATH)];
@@ -94,6 +104,19 @@ mod tests {
             PathBuf::from("/opt/redress/bin/../share/redress/trees/procedures.ron")
         );
         assert!(c[3].ends_with("trees/procedures.ron") && c[3].is_absolute());
+    }
+
+    #[test]
+    fn the_tests_are_looked_for_in_the_catalogs_folder() {
+        assert_eq!(
+            folder(Path::new("trees/procedures.ron")),
+            PathBuf::from("trees")
+        );
+        assert_eq!(
+            folder(Path::new("/opt/redress/share/trees/procedures.ron")),
+            PathBuf::from("/opt/redress/share/trees")
+        );
+        assert_eq!(folder(Path::new("cat.ron")), PathBuf::from("."));
     }
 
     #[test]

@@ -31,7 +31,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use error::CatalogError;
-pub use find::{CATALOG_VAR, CatalogNotFound, DEFAULT_PATH, find};
+pub use find::{CATALOG_VAR, CatalogNotFound, DEFAULT_PATH, find, folder};
 use locate::locate;
 pub use parameters::{Parameters, Pattern};
 pub use procedure::{ApplyError, Procedure};

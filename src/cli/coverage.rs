@@ -16,7 +16,8 @@ use crate::treetest::{Options, Totals, load, run_plan};
 pub struct Args {
     /// Run recordings (`.mcap` files written by `redress run` or `redress test`);
     /// recordings of one tree (the same tree of the same file versions) add up, others are
-    /// reported each. With `--from-tests`: tree-test files or folders [default: trees].
+    /// reported each. With `--from-tests`: tree-test files or folders [default: the
+    /// catalog's folder, `trees/` where `redress run` finds the catalog].
     #[arg(value_name = "RECORDINGS", required_unless_present = "from_tests")]
     recordings: Vec<PathBuf>,
     /// Run the tree tests (`*.test.ron`) under the paths given, as `redress test` does,
@@ -88,12 +89,12 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
 /// Run the tree tests `args` names and return their recordings (`None`: the tests are
 /// invalid, and said so). Tests that fail still count: coverage is of what ran.
 fn run_tests(args: &Args, io: &mut Io<'_>) -> Result<Option<Vec<PathBuf>>, CliError> {
+    let catalog = catalog::find(None).unwrap_or_else(|_| catalog::DEFAULT_PATH.into());
     let paths = if args.recordings.is_empty() {
-        vec![PathBuf::from("trees")]
+        vec![catalog::folder(&catalog)]
     } else {
         args.recordings.clone()
     };
-    let catalog = catalog::find(None).unwrap_or_else(|_| catalog::DEFAULT_PATH.into());
     let plan = match load(&paths, &catalog) {
         Ok(p) => p,
         Err(e) => {

@@ -19,7 +19,8 @@ use crate::treetest::{Options, Totals, load, run_plan, write_summary};
 /// Arguments of `redress test`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Test files, or folders searched recursively for `*.test.ron` [default: trees].
+    /// Test files, or folders searched recursively for `*.test.ron` [default: the
+    /// catalog's folder, `trees/` where `redress run` finds the catalog].
     #[arg(value_name = "PATHS")]
     paths: Vec<PathBuf>,
     /// The catalog `procedure:` ids are looked up in, for a test file that names none
@@ -45,12 +46,12 @@ pub struct Args {
 }
 
 pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
+    let catalog = catalog::find(args.catalog.as_deref()).map_err(crate::Error::from)?;
     let paths = if args.paths.is_empty() {
-        vec![PathBuf::from("trees")]
+        vec![catalog::folder(&catalog)]
     } else {
         args.paths.clone()
     };
-    let catalog = catalog::find(args.catalog.as_deref()).map_err(crate::Error::from)?;
     let plan = match load(&paths, &catalog) {
         Ok(p) => p,
         Err(e) => {
