@@ -67,11 +67,45 @@ fn modules(src: &Path) -> BTreeMap<ModPath, String> {
     out
 }
 
-/// The text without comments, string literals and the test module.
+/// The text without comments, string literals and the test module (only the module: a
+/// file may go on after `mod tests;`, and what follows it imports like the rest).
 fn code_of(text: &str) -> String {
-    let cut = text.find("#[cfg(test)]\nmod tests").unwrap_or(text.len());
-    let mut out = String::with_capacity(cut);
-    let mut chars = text[..cut].chars().peekable();
+    without_test_module(&without_comments_and_strings(text))
+}
+
+/// `code` without its `#[cfg(test)] mod tests` item, whether a declaration (`;`) or a
+/// block, matched by its braces (the code has no comments or strings left to hold one).
+fn without_test_module(code: &str) -> String {
+    const MARK: &str = "#[cfg(test)]\nmod tests";
+    let Some(at) = code.find(MARK) else {
+        return code.to_string();
+    };
+    let rest = &code[at + MARK.len()..];
+    let end = match rest.find([';', '{']) {
+        Some(i) if rest.as_bytes()[i] == b';' => i + 1,
+        Some(i) => {
+            let mut depth = 0usize;
+            rest[i..]
+                .char_indices()
+                .find_map(|(j, c)| {
+                    match c {
+                        '{' => depth += 1,
+                        '}' => depth -= 1,
+                        _ => return None,
+                    }
+                    (depth == 0).then_some(i + j + 1)
+                })
+                .unwrap_or(rest.len())
+        }
+        None => rest.len(),
+    };
+    format!("{}{}", &code[..at], without_test_module(&rest[end..]))
+}
+
+/// The text without comments and string literals.
+fn without_comments_and_strings(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
     while let Some(c) = chars.next() {
         match c {
             '/' if chars.peek() == Some(&'/') => {
@@ -484,4 +518,34 @@ fn the_checker_finds_a_circle_through_a_parent_and_not_through_a_facade() {
         "use crate::Shared;\npub fn run() {}\n".to_string(),
     );
     assert_eq!(circles(&graph(&parent)).len(), 1, "the root and its child");
+}
+
+#[test]
+fn what_follows_a_test_module_declaration_is_read_and_the_module_is_not() {
+    let code = code_of("mod a;\n#[cfg(test)]\nmod tests;\npub use a::A;\nconst C: &str = \"}\";\n");
+    assert!(code.contains("pub use a::A;"), "{code}");
+    assert!(!code.contains("mod tests"), "{code}");
+    let code = code_of(
+        "use x::Y;\n#[cfg(test)]\nmod tests {\n    fn f() { if true { use crate::Z; } }\n}\npub use b::B;\n",
+    );
+    assert!(
+        code.contains("use x::Y;") && code.contains("pub use b::B;"),
+        "{code}"
+    );
+    assert!(!code.contains("crate::Z"), "{code}");
+    // The LeRobot folder's shape: a child reads a constant its facade declares after
+    // `mod tests;`, and the facade re-exports from that child.
+    let mods: BTreeMap<ModPath, String> = [
+        (
+            vec![],
+            "mod a;\n#[cfg(test)]\nmod tests;\npub use a::f;\npub const V: u8 = 1;\n".to_string(),
+        ),
+        (
+            vec!["a".into()],
+            "use crate::V;\npub fn f() {}\n".to_string(),
+        ),
+    ]
+    .into_iter()
+    .collect();
+    assert_eq!(circles(&graph(&mods)).len(), 1, "the facade and its child");
 }

@@ -8,7 +8,11 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
-use super::{CODEBASE_VERSION, LerobotError};
+use super::LerobotError;
+
+/// The LeRobot dataset format this build writes and reads (`meta/info.json`'s
+/// `codebase_version`), as defined by `lerobot/datasets/dataset_metadata.py`.
+pub const CODEBASE_VERSION: &str = "v3.0";
 
 /// Where the info file is, from the dataset's folder.
 pub const INFO_PATH: &str = "meta/info.json";

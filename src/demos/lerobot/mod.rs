@@ -34,9 +34,6 @@ pub mod write;
 mod tests;
 
 pub use error::LerobotError;
+pub use info::CODEBASE_VERSION;
 pub use read::import;
 pub use write::export;
-
-/// The LeRobot dataset format this build writes and reads (`meta/info.json`'s
-/// `codebase_version`), as defined by `lerobot/datasets/dataset_metadata.py`.
-pub const CODEBASE_VERSION: &str = "v3.0";

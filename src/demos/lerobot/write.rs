@@ -13,12 +13,12 @@ use skills::detach::scratch::Episode;
 use std::sync::Arc;
 
 use super::info::{
-    self, ACTION, CHUNKS_SIZE, DATA_FILES_SIZE_MB, DATA_PATH, EPISODES_PATH, EXACT_ACTION,
-    EXACT_STATE, EXACT_T, IMAGE, INDEX_FEATURES, Info, STATE, VIDEO_FILES_SIZE_MB,
+    self, ACTION, CHUNKS_SIZE, CODEBASE_VERSION, DATA_FILES_SIZE_MB, DATA_PATH, EPISODES_PATH,
+    EXACT_ACTION, EXACT_STATE, EXACT_T, IMAGE, INDEX_FEATURES, Info, STATE, VIDEO_FILES_SIZE_MB,
 };
 use super::parquet_io::{self, batch, write_table};
 use super::stats::{self, Stats};
-use super::{CODEBASE_VERSION, LerobotError, image};
+use super::{LerobotError, image};
 
 /// Where the tasks are, from the dataset's folder.
 pub const TASKS_PATH: &str = "meta/tasks.parquet";
