@@ -19,7 +19,7 @@ use crate::console::operator::ConsoleOperator;
 use crate::console::plain_report::plain;
 use crate::console::words::{activity, step_name};
 use crate::record::same_value;
-use crate::run::{Recording, Run, Settings, World, procedure_tree};
+use crate::run::{Ran, Recording, Run, Settings, TickHook, World, procedure_tree};
 
 /// Points kept per plot (one per 100 ms of robot time: the last minute).
 const PLOT_POINTS: usize = 600;
@@ -140,30 +140,15 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
     let nodes = loaded.tree.nodes().to_vec();
     let step_of = steps_of(&nodes);
     let params = s.procedure.parameters;
-    let force_limit = params
-        .force_ceiling_n
-        .map_or(params.placement_force_limit_n, |c| {
-            c.min(params.placement_force_limit_n)
-        });
-    let skin_limit = world.region.max_force();
-    let first = Snapshot {
-        run: s.run_id,
-        state: "starting",
-        steps: nodes
-            .iter()
-            .zip(&step_of)
-            .filter(|(_, k)| k.is_some())
-            .map(|(n, _)| LiveStep {
-                name: step_name(n.name.as_deref().unwrap_or_default()),
-                status: "waiting",
-            })
-            .collect(),
-        activity: "Starting".into(),
-        force_limit_n: force_limit,
-        skin_limit_n: skin_limit,
-        nodes: "i".repeat(nodes.len()),
-        ..Snapshot::default()
+    let limits = Limits {
+        force_n: params
+            .force_ceiling_n
+            .map_or(params.placement_force_limit_n, |c| {
+                c.min(params.placement_force_limit_n)
+            }),
+        skin_n: world.region.max_force(),
     };
+    let first = first_snapshot(s.run_id, &nodes, &step_of, &limits);
     let (tx, _) = watch::channel(first.clone());
     let operator = Arc::new(ConsoleOperator::default());
     let stop = Arc::new(AtomicBool::new(false));
@@ -171,15 +156,7 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         tx,
         operator: operator.clone(),
         stop: stop.clone(),
-        tree: nodes
-            .iter()
-            .map(|n| DrawNode {
-                label: n.name.clone().unwrap_or_else(|| n.type_name.clone()),
-                type_name: n.type_name.clone(),
-                parent: n.parent.map(|p| p.index()),
-                children: n.children.iter().map(|c| c.index()).collect(),
-            })
-            .collect(),
+        tree: drawing(&nodes),
     });
     let snap = Arc::new(Mutex::new(first));
     loaded.tree.add_observer(Box::new(LiveObserver {
@@ -192,38 +169,105 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         board: Vec::new(),
         start: None,
     }));
-    let hook_live = live.clone();
-    let hook_snap = snap.clone();
+    let run = Run::new(Settings {
+        max_time: Duration::from_secs(900),
+        ..Settings::default()
+    })
+    .procedure(&s.procedure.id)
+    .operator(operator)
+    .stop_with_abort(stop)
+    .each_tick(publisher(live.clone(), snap.clone(), s.speed))
+    .record(Recording {
+        path: s.recording.clone(),
+        command: format!("redress serve: run {} of {}", s.run_id, s.procedure.id),
+        files: loaded.files.clone(),
+    });
+    let end = Ending {
+        db: s.db,
+        run_id: s.run_id,
+        strips: s.procedure.parameters.strips,
+        limits,
+        snap,
+        live: live.clone(),
+    };
+    std::thread::spawn(move || {
+        let mut tree = loaded.tree;
+        end.write(run.execute(&mut tree, &mut world));
+    });
+    Ok(live)
+}
+
+/// The limits a clinician reads beside the values they constrain, N.
+struct Limits {
+    /// The placement's force limit, under the operator's ceiling.
+    force_n: f64,
+    /// The body region's skin force limit.
+    skin_n: f64,
+}
+
+/// The snapshot before the first tick: every step waiting, every node idle.
+fn first_snapshot(
+    run: i64,
+    nodes: &[NodeInfo],
+    step_of: &[Option<usize>],
+    limits: &Limits,
+) -> Snapshot {
+    Snapshot {
+        run,
+        state: "starting",
+        steps: nodes
+            .iter()
+            .zip(step_of)
+            .filter(|(_, k)| k.is_some())
+            .map(|(n, _)| LiveStep {
+                name: step_name(n.name.as_deref().unwrap_or_default()),
+                status: "waiting",
+            })
+            .collect(),
+        activity: "Starting".into(),
+        force_limit_n: limits.force_n,
+        skin_limit_n: limits.skin_n,
+        nodes: "i".repeat(nodes.len()),
+        ..Snapshot::default()
+    }
+}
+
+/// The tree as the designer view draws it.
+fn drawing(nodes: &[NodeInfo]) -> Vec<DrawNode> {
+    nodes
+        .iter()
+        .map(|n| DrawNode {
+            label: n.name.clone().unwrap_or_else(|| n.type_name.clone()),
+            type_name: n.type_name.clone(),
+            parent: n.parent.map(|p| p.index()),
+            children: n.children.iter().map(|c| c.index()).collect(),
+        })
+        .collect()
+}
+
+/// The hook run after every tick: samples the forces for the plots every 100 ms of robot
+/// time, sends the snapshot to the browsers at most every [`PUBLISH_EVERY`] (at once when
+/// a question comes or goes), and paces the run at `speed`.
+fn publisher(live: Arc<LiveRun>, snap: Arc<Mutex<Snapshot>>, speed: f64) -> TickHook {
     let wall = Instant::now();
     let mut last_publish: Option<Instant> = None;
     let mut last_sample = Duration::ZERO;
     let mut started: Option<Duration> = None;
-    let speed = s.speed.max(0.01);
-    let hook = Box::new(move |world: &mut World, now: Duration| {
+    let speed = speed.max(0.01);
+    Box::new(move |world: &mut World, now: Duration| {
         let start = *started.get_or_insert(now);
         let t = now.saturating_sub(start);
-        let mut guard = lock(&hook_snap);
+        let mut guard = lock(&snap);
         let sn = &mut *guard;
         sn.t_s = t.as_secs_f64();
         if now >= last_sample + Duration::from_millis(100) || sn.force.is_empty() {
             last_sample = now;
-            let ft = world
-                .robot()
-                .force_torque()
-                .map(|f| f.wrench().value.force.norm())
-                .unwrap_or(0.0);
-            let skin = world.telemetry.take_window_peak();
-            sn.force.push([sn.t_s, ft]);
-            sn.skin.push([sn.t_s, skin]);
-            for v in [&mut sn.force, &mut sn.skin] {
-                let extra = v.len().saturating_sub(PLOT_POINTS);
-                v.drain(..extra);
-            }
+            sample_forces(sn, world);
         }
-        let question = hook_live.operator.pending();
+        let question = live.operator.pending();
         let changed = question != sn.question;
         sn.question = question;
-        sn.state = if hook_live.stop.load(std::sync::atomic::Ordering::Relaxed) {
+        sn.state = if live.stop.load(std::sync::atomic::Ordering::Relaxed) {
             "stopping"
         } else if sn.question.is_some() {
             "waiting"
@@ -232,7 +276,7 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         };
         if changed || last_publish.is_none_or(|p| p.elapsed() >= PUBLISH_EVERY) {
             sn.seq += 1;
-            hook_live.tx.send_replace(sn.clone());
+            live.tx.send_replace(sn.clone());
             last_publish = Some(Instant::now());
         }
         drop(guard);
@@ -242,49 +286,63 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         if let Some(left) = due.checked_sub(wall.elapsed()) {
             std::thread::sleep(left.min(Duration::from_millis(50)));
         }
-    });
-    let run = Run::new(Settings {
-        max_time: Duration::from_secs(900),
-        ..Settings::default()
     })
-    .procedure(&s.procedure.id)
-    .operator(operator)
-    .stop_with_abort(stop)
-    .each_tick(hook)
-    .record(Recording {
-        path: s.recording.clone(),
-        command: format!("redress serve: run {} of {}", s.run_id, s.procedure.id),
-        files: loaded.files.clone(),
-    });
-    let end_live = live.clone();
-    let Start {
-        db,
-        run_id,
-        procedure,
-        ..
-    } = s;
-    std::thread::spawn(move || {
-        let mut tree = loaded.tree;
-        let result = run.execute(&mut tree, &mut world);
+}
+
+/// One point of each plot: the F/T's force and the skin's peak since the last point,
+/// the last [`PLOT_POINTS`] kept.
+fn sample_forces(sn: &mut Snapshot, world: &mut World) {
+    let ft = world
+        .robot()
+        .force_torque()
+        .map(|f| f.wrench().value.force.norm())
+        .unwrap_or(0.0);
+    let skin = world.telemetry.take_window_peak();
+    sn.force.push([sn.t_s, ft]);
+    sn.skin.push([sn.t_s, skin]);
+    for v in [&mut sn.force, &mut sn.skin] {
+        let extra = v.len().saturating_sub(PLOT_POINTS);
+        v.drain(..extra);
+    }
+}
+
+/// What the run's thread does when the run ends: the history's row completed, the last
+/// snapshot sent.
+struct Ending {
+    db: Db,
+    run_id: i64,
+    /// The strips the clinician planned.
+    strips: u32,
+    limits: Limits,
+    snap: Arc<Mutex<Snapshot>>,
+    live: Arc<LiveRun>,
+}
+
+impl Ending {
+    /// Write the run's end, as it ended or why it could not go on.
+    fn write(self, result: Result<Ran, crate::Error>) {
+        let run_id = self.run_id;
         let (outcome, report, recording) = match result {
             Ok(ran) => {
-                let r = plain(&ran, skin_limit, force_limit, procedure.parameters.strips);
+                let r = plain(&ran, self.limits.skin_n, self.limits.force_n, self.strips);
                 let json = serde_json::to_string(&r).unwrap_or_default();
                 let rec = ran.recorded.as_ref().map(|(p, _)| p.display().to_string());
                 (r.headline, json, rec)
             }
             Err(e) => (format!("The run could not go on: {e}"), String::new(), None),
         };
-        if let Err(e) = db.end_run(run_id, &outcome, &report, recording.as_deref()) {
+        if let Err(e) = self
+            .db
+            .end_run(run_id, &outcome, &report, recording.as_deref())
+        {
             eprintln!("error: run {run_id}: {e}");
         }
-        let mut sn = lock(&snap);
+        let mut sn = lock(&self.snap);
         sn.state = "finished";
         sn.question = None;
         sn.activity = "Finished".into();
         sn.outcome = Some(outcome);
         sn.seq += 1;
-        end_live.tx.send_replace(sn.clone());
-    });
-    Ok(live)
+        self.live.tx.send_replace(sn.clone());
+    }
 }
