@@ -432,45 +432,32 @@ fn a_force_limit_above_every_regions_is_refused_where_the_tree_asks_for_it() {
 fn a_force_the_nodes_own_limit_would_stop_is_refused_where_the_tree_asks_for_it() {
     let touch = format!("{}/trees/touch_leg.ron", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&touch).unwrap();
-    // The guarded lower sets no limit of its own: it runs under the envelope's base 10 N.
-    let (_d, path) = tree_file(
-        "t.ron",
-        &text.replace("\"until_force\": 2.0,", "\"until_force\": 12.0,"),
-    );
-    let o = redress(&["validate", s(&path)]);
+    let line = text
+        .lines()
+        .position(|l| l.contains("\"until_force\""))
+        .unwrap()
+        + 1;
+    // The guarded lower's ports as given, and what `validate` says of them.
+    let validate = |ports: &str| {
+        let (_d, path) = tree_file("t.ron", &text.replace("\"until_force\": 2.0,", ports));
+        redress(&["validate", s(&path)])
+    };
+    // It sets no limit of its own: it runs under the envelope's base 10 N.
+    let o = validate("\"until_force\": 12.0,");
     assert_eq!(code(&o), 2, "{}", all(&o));
     let err = stderr(&o);
     assert!(
         err.contains("12 N would never be reached: the envelope stops the arm at 10 N (the envelope's base limit: `force_limit` is not set)"),
         "{err}"
     );
-    let line = text
-        .lines()
-        .position(|l| l.contains("\"until_force\""))
-        .unwrap()
-        + 1;
     assert!(
         err.contains(&format!("t.ron:{line}:")),
         "at the value: {err}"
     );
     // Its own limit, when given, is the one the force must stay under.
-    let (_d, path) = tree_file(
-        "t.ron",
-        &text.replace(
-            "\"until_force\": 2.0,",
-            "\"until_force\": 12.0, \"force_limit\": 15.0,",
-        ),
-    );
-    let o = redress(&["validate", s(&path)]);
+    let o = validate("\"until_force\": 12.0, \"force_limit\": 15.0,");
     assert_eq!(code(&o), 0, "under its own 15 N: {}", all(&o));
-    let (_d, path) = tree_file(
-        "t.ron",
-        &text.replace(
-            "\"until_force\": 2.0,",
-            "\"until_force\": 15.0, \"force_limit\": 15.0,",
-        ),
-    );
-    let o = redress(&["validate", s(&path)]);
+    let o = validate("\"until_force\": 15.0, \"force_limit\": 15.0,");
     assert_eq!(code(&o), 2, "{}", all(&o));
     assert!(
         stderr(&o).contains("stops the arm at 15 N (the node's `force_limit`)"),
