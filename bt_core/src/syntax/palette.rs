@@ -104,7 +104,7 @@ const DECORATORS: &[(&str, &str, &str, bool)] = &[
     (
         "Repeat",
         "Repeat(4, child)",
-        "Runs the child to success n times; fails as soon as it fails.",
+        "Runs the child to success n times (a number, or an integer key read when it starts: Repeat(\"{count}\", \"{i}\", child) also counts 0, 1, … into i); fails as soon as it fails.",
         false,
     ),
     (

@@ -42,13 +42,22 @@ pub(crate) enum Op {
     ForceSuccess,
     ForceFailure,
     Retry(u32),
-    Repeat(u32),
+    Repeat { times: Times, index: Option<SlotId> },
     Timeout(Duration),
     Delay(Duration),
     RunOnce,
     KeepRunningUntilFailure,
     SubTree,
     Leaf { index: u32, kind: NodeKind },
+}
+
+/// How many times a Repeat runs its child.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Times {
+    /// As written in the file (≥ 1).
+    Fixed(u32),
+    /// The integer in this slot when the Repeat starts (0 skips the child).
+    Key(SlotId),
 }
 
 /// Per-node run-time state. `idx` and `count` mean what the node's op says they mean.
@@ -274,7 +283,7 @@ impl<W: ?Sized> Tree<W> {
             Op::Switch { key, table } => self.tick_switch(id, w, key, table),
             Op::Inverter | Op::ForceSuccess | Op::ForceFailure => self.tick_map_result(id, w, op),
             Op::Retry(n) => self.tick_retry(id, w, n),
-            Op::Repeat(n) => self.tick_repeat(id, w, n),
+            Op::Repeat { times, index } => self.tick_repeat(id, w, times, index),
             Op::Timeout(d) => self.tick_timeout(id, w, d),
             Op::Delay(d) => self.tick_delay(id, w, d),
             Op::RunOnce => self.tick_run_once(id, w),

@@ -79,6 +79,104 @@ fn repeat_runs_n_successes_and_stops_at_a_failure() {
     assert_eq!(w.take_log().len(), 2);
 }
 
+/// A tree "t" with `blackboard` (RON map entries) and root `root`.
+fn with_board(blackboard: &str, root: &str) -> bt_core::Tree<World> {
+    build(&format!(
+        "TreeFile(main: \"t\", trees: {{ \"t\": Tree(blackboard: {{{blackboard}}}, root: {root}) }})"
+    ))
+}
+
+#[test]
+fn repeat_reads_its_count_from_a_key_when_it_starts_and_counts_into_its_index() {
+    let mut w = World::default();
+    // The index picks a different action each time: the log shows the order.
+    let root = format!(
+        "Repeat(\"{{n}}\", \"{{i}}\", Switch(key: \"{{i}}\", cases: {{0: {}, 1: {}, 2: {}}}))",
+        sync("a"),
+        sync("b"),
+        sync("c")
+    );
+    let mut t = with_board("\"n\": 3, \"i\": 9", &root);
+    assert_eq!(t.tick(&mut w), Success);
+    assert_eq!(w.take_log(), ["a:start", "b:start", "c:start"]);
+    assert_eq!(t.blackboard().get::<i64>("i").unwrap(), 2);
+
+    t.blackboard_mut().set("n", 2i64).unwrap();
+    assert_eq!(t.tick(&mut w), Success);
+    assert_eq!(
+        w.take_log(),
+        ["a:start", "b:start"],
+        "read again on the next run"
+    );
+
+    t.blackboard_mut().set("n", 0i64).unwrap();
+    assert_eq!(t.tick(&mut w), Success, "a count of 0 skips the child");
+    assert!(w.take_log().is_empty());
+
+    t.blackboard_mut().set("n", -1i64).unwrap();
+    assert_eq!(t.tick(&mut w), Failure);
+    let f = t.failure().unwrap();
+    assert_eq!((f.path, &*f.reason.code), ("t/Repeat", "blackboard"));
+    assert!(
+        f.reason
+            .message
+            .contains("'n' must be a whole number ≥ 0, found -1"),
+        "{}",
+        f.reason.message
+    );
+    assert!(w.take_log().is_empty());
+}
+
+#[test]
+fn a_repeat_failure_says_which_repetition_failed() {
+    let mut w = World::default();
+    let mut t = with_board("\"n\": 3", &format!("Repeat(\"{{n}}\", {})", sync("a")));
+    w.script("a", &[Success, Failure]);
+    assert_eq!(t.tick(&mut w), Failure);
+    let f = t.failure().unwrap();
+    assert!(
+        f.reason.message.ends_with("(repetition 2 of 3)"),
+        "{}",
+        f.reason.message
+    );
+}
+
+#[test]
+fn a_repeat_count_that_is_not_an_integer_key_is_refused_where_it_is_written() {
+    let load = |board: &str, root: &str| {
+        let text = format!(
+            "TreeFile(main: \"t\", trees: {{ \"t\": Tree(blackboard: {{{board}}}, root: {root}) }})"
+        );
+        match bt_core::load_str(&registry(), "test.ron", &text) {
+            Ok(_) => panic!("loaded: {root}"),
+            Err(e) => e.report.render(),
+        }
+    };
+    let a = sync("a");
+    let float = load("\"n\": 2.5", &format!("Repeat(\"{{n}}\", {a})"));
+    assert!(
+        float.contains("`n`: expected an integer, found 2.5"),
+        "{float}"
+    );
+    let text = load("", &format!("Repeat(\"4\", {a})"));
+    assert!(
+        text.contains("Repeat's count must be a number or a blackboard key"),
+        "{text}"
+    );
+    let zero = load("", &format!("Repeat(0, {a})"));
+    assert!(
+        zero.contains("Repeat expects a number of repetitions ≥ 1"),
+        "{zero}"
+    );
+    let index = load("", &format!("Repeat(2, 3, {a})"));
+    assert!(
+        index.contains("Repeat's index must be a blackboard key"),
+        "{index}"
+    );
+    let shape = load("", &format!("Repeat(2, \"{{i}}\", {a}, {a})"));
+    assert!(shape.contains("found 4 arguments"), "{shape}");
+}
+
 #[test]
 fn timeout_halts_the_child_on_the_manual_clock() {
     let clock = ManualClock::new();

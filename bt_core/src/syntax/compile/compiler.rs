@@ -221,6 +221,7 @@ impl<'a, W: ?Sized> Compiler<'a, W> {
             SpecKind::Parallel { .. } => "Parallel",
             SpecKind::Switch { .. } => "Switch",
             SpecKind::Decorator(d, _) => d.name(),
+            SpecKind::Repeat { .. } => "Repeat",
             SpecKind::Leaf { type_name, .. } => &type_name.name,
             SpecKind::SubTree { tree, .. } => &tree.name,
             SpecKind::Invalid(_) => "?",

@@ -15,6 +15,7 @@ mod leaf;
 mod literal;
 mod node;
 mod referenced;
+mod repeat;
 mod scope;
 mod subtree;
 mod tree_ports;

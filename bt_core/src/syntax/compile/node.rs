@@ -48,6 +48,11 @@ impl<W: ?Sized> Compiler<'_, W> {
                 default,
             } => self.switch(spec, key, cases, default.as_deref(), at, scope),
             SpecKind::Decorator(dk, child) => self.decorator(spec, dk, child, at, scope),
+            SpecKind::Repeat {
+                times,
+                index,
+                child,
+            } => self.repeat(spec, times, index.as_ref(), child, at, scope),
             SpecKind::Leaf {
                 kind,
                 type_name,
@@ -144,7 +149,6 @@ impl<W: ?Sized> Compiler<'_, W> {
             DecoratorKind::ForceSuccess => (Op::ForceSuccess, false),
             DecoratorKind::ForceFailure => (Op::ForceFailure, false),
             DecoratorKind::Retry(n) => (Op::Retry(n), false),
-            DecoratorKind::Repeat(n) => (Op::Repeat(n), false),
             DecoratorKind::Timeout(d) => (Op::Timeout(d), false),
             DecoratorKind::Delay(d) => (Op::Delay(d), !d.is_zero()),
             DecoratorKind::RunOnce => (Op::RunOnce, false),
@@ -154,7 +158,6 @@ impl<W: ?Sized> Compiler<'_, W> {
         self.nodes[id as usize].is_async = own_async;
         self.info[id as usize].params = match *dk {
             DecoratorKind::Retry(n) => vec![("attempts".into(), n.to_string())],
-            DecoratorKind::Repeat(n) => vec![("times".into(), n.to_string())],
             DecoratorKind::Timeout(d) | DecoratorKind::Delay(d) => {
                 vec![("duration".into(), format_duration(d))]
             }

@@ -17,7 +17,7 @@ pub(crate) fn referenced_trees<'a>(decls: impl Iterator<Item = &'a TreeDecl>) ->
                     walk(d, out);
                 }
             }
-            SpecKind::Decorator(_, c) => walk(c, out),
+            SpecKind::Decorator(_, c) | SpecKind::Repeat { child: c, .. } => walk(c, out),
             SpecKind::SubTree { tree, .. } => {
                 out.insert(tree.name.as_str());
             }

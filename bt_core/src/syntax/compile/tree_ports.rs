@@ -165,6 +165,18 @@ pub(crate) fn unused_ports(decl: &TreeDecl) -> Vec<Diagnostic> {
                 }
             }
             SpecKind::Decorator(_, c) => keys(c, out),
+            SpecKind::Repeat {
+                times,
+                index,
+                child,
+            } => {
+                for a in std::iter::once(times).chain(index) {
+                    if let Some(Ok(k)) = key_ref(a) {
+                        out.insert(k);
+                    }
+                }
+                keys(child, out);
+            }
             SpecKind::Leaf { ports, .. } => values(ports, out),
             SpecKind::SubTree { remap, .. } => values(remap, out),
         }

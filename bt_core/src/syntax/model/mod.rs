@@ -9,6 +9,7 @@ mod fields;
 mod node;
 mod ports;
 mod reader;
+mod repeat;
 mod spec;
 
 pub use reader::ModelReader;

@@ -118,13 +118,7 @@ impl ModelReader<'_> {
             "Retry" => self.decorator(tag, items, span, Some("a number of attempts ≥ 1"), |a| {
                 count(a).map(DecoratorKind::Retry)
             }),
-            "Repeat" => self.decorator(
-                tag,
-                items,
-                span,
-                Some("a number of repetitions ≥ 1"),
-                |a| count(a).map(DecoratorKind::Repeat),
-            ),
+            "Repeat" => self.repeat(tag, items, span),
             "Timeout" => {
                 self.decorator(tag, items, span, Some("a duration such as \"30s\""), |a| {
                     duration(a).map(DecoratorKind::Timeout)

@@ -114,8 +114,6 @@ pub enum DecoratorKind {
     ForceFailure,
     /// Retry(n).
     Retry(u32),
-    /// Repeat(n).
-    Repeat(u32),
     /// Timeout(d).
     Timeout(Duration),
     /// Delay(d).
@@ -145,6 +143,13 @@ pub enum SpecKind {
     },
     /// A decorator and its child.
     Decorator(DecoratorKind, Box<NodeSpec>),
+    /// Repeat: how many times (a number or a key, as written) and the key that counts
+    /// the repetitions, if any.
+    Repeat {
+        times: Ast,
+        index: Option<Ast>,
+        child: Box<NodeSpec>,
+    },
     /// An action or condition of a registered type.
     Leaf {
         kind: NodeKind,
@@ -184,7 +189,6 @@ impl DecoratorKind {
             DecoratorKind::ForceSuccess => "ForceSuccess",
             DecoratorKind::ForceFailure => "ForceFailure",
             DecoratorKind::Retry(_) => "Retry",
-            DecoratorKind::Repeat(_) => "Repeat",
             DecoratorKind::Timeout(_) => "Timeout",
             DecoratorKind::Delay(_) => "Delay",
             DecoratorKind::RunOnce => "RunOnce",
