@@ -20,6 +20,8 @@ pub mod truth;
 
 pub use anatomy::{Anatomy, Dispenser, Resolution, Site, TapeRoll};
 pub use error::SimError;
-pub use scenario::{Fault, FaultArm, Gauze, GauzePad, Noise, Scenario, TapeStrip};
+pub use scenario::{
+    Fault, FaultArm, Gauze, GauzePad, MAX_WOUND_OFFSET_MM, Noise, Scenario, TapeStrip,
+};
 pub use sim::{FINGERTIP_RADIUS, PERIOD, Sim, ready_pose};
 pub use truth::{Truth, TruthView};

@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 pub use error::CatalogError;
 pub use find::{CATALOG_VAR, CatalogNotFound, DEFAULT_PATH, find, folder};
 use locate::locate;
-pub use parameters::{Parameters, Pattern};
+pub use parameters::{PAD_MARGIN_MM, Parameters, Pattern};
 pub use procedure::{ApplyError, Procedure};
 
 /// Largest catalog file read, bytes: a catalog is a page of text.
@@ -161,7 +161,14 @@ impl Catalog {
                     format!("procedure id `{}` is listed twice", p.id),
                 ));
             }
-            p.parameters.check().map_err(|(field, message)| {
+            p.check_range().map_err(|message| {
+                at(
+                    &p.id,
+                    "wound_range_mm",
+                    format!("procedure `{}`: {message}", p.id),
+                )
+            })?;
+            p.check(&p.parameters).map_err(|(field, message)| {
                 at(&p.id, field, format!("procedure `{}`: {message}", p.id))
             })?;
         }

@@ -28,6 +28,14 @@ pub enum Pattern {
 }
 
 impl Pattern {
+    /// Every pattern, in the order forms offer them.
+    pub const ALL: [Pattern; 3] = [Pattern::Single, Pattern::Parallel, Pattern::Surround];
+
+    /// The pattern `StripSlot` names `key`.
+    pub fn from_key(key: &str) -> Option<Pattern> {
+        Pattern::ALL.into_iter().find(|p| p.key() == key)
+    }
+
     /// The name `StripSlot` reads.
     pub fn key(self) -> &'static str {
         match self {
@@ -48,7 +56,10 @@ pub struct Parameters {
     pub strips: u32,
     /// Length of each strip, mm (30–400).
     pub strip_length_mm: f64,
-    /// Width of the tape on the dispenser, mm (12.5, 25 or 50 are the usual rolls; 5–100).
+    /// Width of the tape on the dispenser, mm (12.5–30: 12.5 and 25 are the usual rolls).
+    /// Measured with `redress run` on every site: 12.5, 25 and 30 mm succeed; on the leg
+    /// 10 mm fails (the nail presses the narrow end past its 10 N limit) and 35 mm fails
+    /// (the roll holds the wider tape harder than the hand's pinch).
     #[serde(default = "width")]
     pub strip_width_mm: f64,
     /// Distance between parallel strips' centres, mm.
@@ -57,6 +68,15 @@ pub struct Parameters {
     /// Side of the square gauze pad put on the wound, mm (5–200).
     #[serde(default = "gauze")]
     pub gauze_mm: f64,
+    /// The wound's largest width, mm (3–150): the pad must cover it with
+    /// [`PAD_MARGIN_MM`] to spare on every side.
+    #[serde(default = "wound")]
+    pub wound_mm: f64,
+    /// Where the wound is on the site's skin, from the site's usual place: world x and y,
+    /// mm, within the procedure's `wound_range_mm`. The world's wound, the old dressing and
+    /// the tree's `dressing_end` move with it.
+    #[serde(default)]
+    pub wound_offset_mm: (f64, f64),
     /// Angle the old dressing is peeled back at, degrees (90–180; 150 spares the skin most).
     #[serde(default = "peel_angle")]
     pub peel_angle_deg: f64,
@@ -86,6 +106,10 @@ pub struct Parameters {
 /// trials), the hip's with up to 33 N, so a hip placement under this ceiling may stop.
 pub const FRAGILE_SKIN_CEILING_N: f64 = 20.0;
 
+/// How far the gauze pad must reach past the wound's edge on every side, mm: a preset
+/// of this project (a 50 mm pad covers a wound of up to 30 mm), not a clinical rule.
+pub const PAD_MARGIN_MM: f64 = 10.0;
+
 /// An optional number written as a plain number (`force_ceiling_n: 30.0`), not `Some(..)`.
 fn plain_number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
     f64::deserialize(d).map(Some)
@@ -99,6 +123,9 @@ fn spacing() -> f64 {
 }
 fn gauze() -> f64 {
     50.0
+}
+fn wound() -> f64 {
+    20.0
 }
 fn peel_angle() -> f64 {
     150.0
@@ -130,9 +157,10 @@ impl Parameters {
     pub(crate) fn check(&self) -> Result<(), (&'static str, String)> {
         let ranges = [
             ("strip_length_mm", self.strip_length_mm, 30.0, 400.0),
-            ("strip_width_mm", self.strip_width_mm, 5.0, 100.0),
+            ("strip_width_mm", self.strip_width_mm, 12.5, 30.0),
             ("spacing_mm", self.spacing_mm, 0.0, 200.0),
             ("gauze_mm", self.gauze_mm, 5.0, 200.0),
+            ("wound_mm", self.wound_mm, 3.0, 150.0),
             ("peel_angle_deg", self.peel_angle_deg, 90.0, 180.0),
             ("skin_load_limit_n", self.skin_load_limit_n, 0.1, 20.0),
             (
@@ -152,6 +180,16 @@ impl Parameters {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {
                 return Err((name, format!("{name} must be {lo}–{hi}, found {v}")));
             }
+        }
+        let cover = self.wound_mm + 2.0 * PAD_MARGIN_MM;
+        if self.gauze_mm < cover {
+            return Err((
+                "gauze_mm",
+                format!(
+                    "a {} mm pad does not cover a {} mm wound: it needs at least {cover} mm ({PAD_MARGIN_MM} mm past its edge on every side)",
+                    self.gauze_mm, self.wound_mm
+                ),
+            ));
         }
         if let Some(c) = self.force_ceiling_n {
             let highest = hal::safety::HIGHEST_REGION_LIMIT;

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use crate::catalog::{Catalog, Pattern, Procedure};
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Format, Io};
+use crate::console::words::wound_reach;
 
 /// Arguments of `redress procedures`.
 #[derive(Debug, clap::Args)]
@@ -52,6 +53,12 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
             "         dressing: {:.0} mm gauze pad, {}",
             q.gauze_mm,
             dressing(p)
+        )?;
+        writeln!(
+            out,
+            "         the wound: {:.0} mm wide, at the site's usual place or {}",
+            q.wound_mm,
+            wound_reach(p.site, p.wound_range_mm)
         )?;
         writeln!(
             out,

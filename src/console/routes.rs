@@ -13,7 +13,9 @@ use axum::response::{Html, IntoResponse, Redirect, Response};
 use axum::routing::{get, post};
 use bt_core::Answer;
 use futures_util::stream::Stream;
+use sim_hal::Site;
 
+use crate::catalog::Parameters;
 use crate::console::access::{Action, allow as role_allows, may};
 use crate::console::assets::get as asset_named;
 use crate::console::auth::{self, LoggedIn};
@@ -462,12 +464,20 @@ async fn report_page(
         .report
         .as_deref()
         .and_then(|j| serde_json::from_str(j).ok());
+    let planned: Option<(Parameters, Site)> = serde_json::from_str(&run.parameters)
+        .ok()
+        .zip(s.catalog.find(&run.procedure).map(|p| p.site));
     Ok(Html(page(
         &format!("Report of run {id}"),
         Some(&user.0),
         &format!(
             "{}{}",
-            report::report(&run, &patient, r.as_ref()),
+            report::report(
+                &run,
+                &patient,
+                r.as_ref(),
+                planned.as_ref().map(|(p, site)| (p, *site))
+            ),
             designer_link(&user, id)
         ),
     )))

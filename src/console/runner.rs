@@ -19,6 +19,7 @@ use crate::console::operator::ConsoleOperator;
 use crate::console::plain_report::plain;
 use crate::console::words::{activity, step_name};
 use crate::record::same_value;
+use crate::run::step_map::StepMap;
 use crate::run::{Ran, Recording, Run, Settings, TickHook, World, procedure_tree};
 
 /// Points kept per plot (one per 100 ms of robot time: the last minute).
@@ -30,32 +31,10 @@ fn lock(s: &Mutex<Snapshot>) -> MutexGuard<'_, Snapshot> {
     s.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-/// Steps (named nodes with no named ancestor) and leaf kinds, by node index.
-fn steps_of(nodes: &[NodeInfo]) -> Vec<Option<usize>> {
-    let mut index = vec![None; nodes.len()];
-    let mut n = 0;
-    for (i, info) in nodes.iter().enumerate() {
-        let mut named_above = false;
-        let mut p = info.parent;
-        while let Some(id) = p {
-            if nodes[id.index()].name.is_some() {
-                named_above = true;
-                break;
-            }
-            p = nodes[id.index()].parent;
-        }
-        if info.name.is_some() && !named_above {
-            index[i] = Some(n);
-            n += 1;
-        }
-    }
-    index
-}
-
 /// Keeps the snapshot's steps, activity, log, node states and board up to date.
 struct LiveObserver {
     snap: Arc<Mutex<Snapshot>>,
-    step_of: Vec<Option<usize>>,
+    steps: StepMap,
     leaf: Vec<bool>,
     /// The board's values last put in the snapshot, by slot.
     board: Vec<Option<Value>>,
@@ -66,8 +45,8 @@ struct LiveObserver {
 impl Observer for LiveObserver {
     fn on_transition(&mut self, t: &Transition<'_>) {
         let mut s = lock(&self.snap);
-        if let Some(Some(k)) = self.step_of.get(t.node.index())
-            && let Some(step) = s.steps.get_mut(*k)
+        if let Some(k) = self.steps.step(t)
+            && let Some(step) = s.steps.get_mut(k)
         {
             step.status = match t.to {
                 NodeStatus::Running => "running",
@@ -138,7 +117,7 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         world.set_ceiling(c)?;
     }
     let nodes = loaded.tree.nodes().to_vec();
-    let step_of = steps_of(&nodes);
+    let steps = StepMap::of(&loaded.tree);
     let params = s.procedure.parameters;
     let limits = Limits {
         force_n: params
@@ -148,7 +127,7 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
             }),
         skin_n: world.region.max_force(),
     };
-    let first = first_snapshot(s.run_id, &nodes, &step_of, &limits);
+    let first = first_snapshot(s.run_id, &nodes, &steps, &limits);
     let (tx, _) = watch::channel(first.clone());
     let operator = Arc::new(ConsoleOperator::default());
     let stop = Arc::new(AtomicBool::new(false));
@@ -161,7 +140,7 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
     let snap = Arc::new(Mutex::new(first));
     loaded.tree.add_observer(Box::new(LiveObserver {
         snap: snap.clone(),
-        step_of,
+        steps,
         leaf: nodes
             .iter()
             .map(|n| matches!(n.kind, NodeKind::Action | NodeKind::Condition))
@@ -206,21 +185,15 @@ struct Limits {
 }
 
 /// The snapshot before the first tick: every step waiting, every node idle.
-fn first_snapshot(
-    run: i64,
-    nodes: &[NodeInfo],
-    step_of: &[Option<usize>],
-    limits: &Limits,
-) -> Snapshot {
+fn first_snapshot(run: i64, nodes: &[NodeInfo], steps: &StepMap, limits: &Limits) -> Snapshot {
     Snapshot {
         run,
         state: "starting",
-        steps: nodes
+        steps: steps
+            .steps()
             .iter()
-            .zip(step_of)
-            .filter(|(_, k)| k.is_some())
-            .map(|(n, _)| LiveStep {
-                name: step_name(n.name.as_deref().unwrap_or_default()),
+            .map(|(name, _)| LiveStep {
+                name: step_name(name),
                 status: "waiting",
             })
             .collect(),

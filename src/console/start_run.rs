@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use crate::catalog::Procedure;
+use crate::catalog::{Pattern, Procedure};
 use crate::console::db::{Patient, Skin, User};
 use crate::console::error::ConsoleError;
 use crate::console::pages::patients::RunForm;
@@ -13,7 +13,15 @@ use crate::console::state::AppState;
 use crate::output_file::create_new_numbered;
 
 /// The fields of the form that become parameters.
-const NUMBERS: [&str; 3] = ["strip_length_mm", "gauze_mm", "spacing_mm"];
+const NUMBERS: [&str; 7] = [
+    "strip_length_mm",
+    "strip_width_mm",
+    "gauze_mm",
+    "spacing_mm",
+    "wound_mm",
+    "wound_x_mm",
+    "wound_y_mm",
+];
 
 /// Why a form did not start a run.
 pub enum Refused {
@@ -41,17 +49,18 @@ pub fn check(s: &AppState, p: &Patient, f: &HashMap<String, String>) -> Result<P
     };
     let mut procedure = procedure.clone();
     let mut params = procedure.parameters;
-    match f.get("strips").map(|v| v.trim().parse::<u32>()) {
-        Some(Ok(n)) if n == procedure.parameters.strips => params.strips = n,
-        Some(Ok(n)) => {
+    match f.get("pattern").map(|v| Pattern::from_key(v.trim())) {
+        Some(Some(p)) => params.pattern = p,
+        _ => {
             form.errors.insert(
-                "strips".into(),
-                format!(
-                    "this procedure's tree places {} strips (found {n}); other counts need a tree built for them",
-                    procedure.parameters.strips
-                ),
+                "pattern".into(),
+                "choose single, parallel or surround".into(),
             );
         }
+    }
+    // The count is checked with the pattern below: each pattern has its own range.
+    match f.get("strips").map(|v| v.trim().parse::<u32>()) {
+        Some(Ok(n)) => params.strips = n,
         _ => {
             form.errors
                 .insert("strips".into(), "a whole number of strips".into());
@@ -68,12 +77,16 @@ pub fn check(s: &AppState, p: &Patient, f: &HashMap<String, String>) -> Result<P
         let mut one = params;
         match name {
             "strip_length_mm" => one.strip_length_mm = v,
+            "strip_width_mm" => one.strip_width_mm = v,
             "gauze_mm" => one.gauze_mm = v,
-            _ => one.spacing_mm = v,
+            "spacing_mm" => one.spacing_mm = v,
+            "wound_mm" => one.wound_mm = v,
+            "wound_x_mm" => one.wound_offset_mm.0 = v,
+            _ => one.wound_offset_mm.1 = v,
         }
         // Each field checked alone, so that every wrong one gets its own message.
-        match one.check() {
-            Err((field, why)) if field == name => {
+        match procedure.check(&one) {
+            Err((field, why)) if field == parameter(name) => {
                 form.errors.insert(name.into(), why);
             }
             _ => params = one,
@@ -82,14 +95,27 @@ pub fn check(s: &AppState, p: &Patient, f: &HashMap<String, String>) -> Result<P
     if p.skin == Skin::Fragile {
         params = params.fragile_skin();
     }
-    if let Err((field, why)) = params.check() {
-        form.errors.entry(field.into()).or_insert(why);
+    if let Err((field, why)) = procedure.check(&params) {
+        let at = if field == "wound_offset_mm" {
+            "wound_x_mm"
+        } else {
+            field
+        };
+        form.errors.entry(at.into()).or_insert(why);
     }
     if !form.errors.is_empty() {
         return Err(form);
     }
     procedure.parameters = params;
     Ok(procedure)
+}
+
+/// The parameter a form field sets (the wound's two coordinates set one).
+fn parameter(field: &str) -> &str {
+    match field {
+        "wound_x_mm" | "wound_y_mm" => "wound_offset_mm",
+        f => f,
+    }
 }
 
 /// What the checklist lacks, in words (none when every item is ticked).

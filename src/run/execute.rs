@@ -16,6 +16,7 @@ use crate::run::live::Progress;
 use crate::run::report::{Inputs, RunReport};
 use crate::run::robot::Robot;
 use crate::run::skill_scopes::SkillScopes;
+use crate::run::step_map::StepMap;
 use crate::run::steps::{StepLog, StepTracker};
 use crate::run::telemetry::Telemetry;
 use crate::run::tick_loop::{self, Outcome, Settings};
@@ -133,7 +134,8 @@ impl Run {
         if let Some(r) = &recorder {
             tree.add_observer(r.observer());
         }
-        let (tracker, steps) = StepTracker::new(tree.nodes(), Some(world.telemetry.clone()), live);
+        let (tracker, steps) =
+            StepTracker::new(StepMap::of(tree), Some(world.telemetry.clone()), live);
         tree.add_observer(Box::new(tracker));
         tree.add_observer(Box::new(EstimateTracker::new(world.telemetry.clone())));
         tree.add_observer(Box::new(SkillScopes::new(

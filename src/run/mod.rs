@@ -22,6 +22,7 @@ pub mod report;
 mod robot;
 mod safety_words;
 mod skill_scopes;
+pub mod step_map;
 pub mod steps;
 mod stop;
 mod telemetry;

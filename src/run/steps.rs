@@ -2,7 +2,8 @@
 //! (`remove_dressing`, `place_gauze`, `strip_1`, …), when each ran and how it ended, and
 //! every failure on the way (a retried grasp, the cause of an abort).
 //!
-//! A step is a node with a name and no named ancestor. [`StepTracker`] is the tree's
+//! A step is a node with a name and no named ancestor, one per repetition inside a
+//! `Repeat` ([`StepMap`]). [`StepTracker`] is the tree's
 //! observer; with `live` it also prints a line on standard error as each step starts and
 //! ends, with the peak skin force so far and the strips placed.
 
@@ -10,9 +11,10 @@ use std::io::Write;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
-use bt_core::{Failure, NodeId, NodeInfo, NodeStatus, Observer, Transition};
+use bt_core::{Failure, NodeId, NodeStatus, Observer, Transition};
 
 use crate::run::TelemetryHandle;
+use crate::run::step_map::StepMap;
 
 /// How a step ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,8 +74,8 @@ pub struct FailureAt {
 #[derive(Debug, Default)]
 struct Tracking {
     steps: Vec<Step>,
-    /// For each node id, the step it is (`None`: not a step).
-    step_of: Vec<Option<usize>>,
+    /// Which step each transition is part of.
+    map: StepMap,
     failures: Vec<FailureAt>,
 }
 
@@ -106,40 +108,25 @@ pub struct StepTracker {
 }
 
 impl StepTracker {
-    /// A tracker of the steps among `nodes`, reading each step's peak skin force from the
+    /// A tracker of the steps `map` finds, reading each step's peak skin force from the
     /// robot's `telemetry`; `live` prints progress to standard error.
-    pub fn new(
-        nodes: &[NodeInfo],
-        telemetry: Option<TelemetryHandle>,
-        live: bool,
-    ) -> (Self, StepLog) {
-        let named_ancestor = |mut i: usize| {
-            while let Some(p) = nodes[i].parent {
-                i = p.index();
-                if nodes[i].name.is_some() {
-                    return true;
-                }
-            }
-            false
+    pub fn new(map: StepMap, telemetry: Option<TelemetryHandle>, live: bool) -> (Self, StepLog) {
+        let t = Tracking {
+            steps: map
+                .steps()
+                .iter()
+                .map(|(name, node)| Step {
+                    name: name.clone(),
+                    node: *node,
+                    started: None,
+                    ended: None,
+                    status: StepStatus::NotReached,
+                    peak_skin_force: None,
+                })
+                .collect(),
+            map,
+            failures: Vec::new(),
         };
-        let mut t = Tracking::default();
-        for (i, n) in nodes.iter().enumerate() {
-            let step = match &n.name {
-                Some(name) if !named_ancestor(i) => {
-                    t.steps.push(Step {
-                        name: name.clone(),
-                        node: NodeId(i as u32),
-                        started: None,
-                        ended: None,
-                        status: StepStatus::NotReached,
-                        peak_skin_force: None,
-                    });
-                    Some(t.steps.len() - 1)
-                }
-                _ => None,
-            };
-            t.step_of.push(step);
-        }
         let log = StepLog(Arc::new(Mutex::new(t)));
         (
             StepTracker {
@@ -177,7 +164,7 @@ impl Observer for StepTracker {
     fn on_transition(&mut self, t: &Transition<'_>) {
         let line = {
             let mut g = self.log.lock();
-            let Some(Some(k)) = g.step_of.get(t.node.index()).copied() else {
+            let Some(k) = g.map.step(t) else {
                 return;
             };
             let total = g.steps.len();
@@ -275,7 +262,7 @@ mod tests {
     #[test]
     fn top_level_named_nodes_are_steps_with_their_times_and_ends() {
         let mut tree = bt_core::load_str(&registry(), "t.ron", TREE).unwrap().tree;
-        let (tracker, log) = StepTracker::new(tree.nodes(), None, false);
+        let (tracker, log) = StepTracker::new(StepMap::of(&tree), None, false);
         tree.add_observer(Box::new(tracker));
         let mut world =
             crate::run::World::simulated(sim_hal::Scenario::new(sim_hal::Site::LowerLeg, 0), None)

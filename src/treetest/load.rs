@@ -17,7 +17,7 @@ use super::discover::discover;
 use super::read::{RawFile, RawTarget, RawTest, Reader, Spanned, read};
 use super::spec::{Check, Steps, Target, TestFile, TreeTest};
 use crate::catalog::Catalog;
-use crate::run::steps::StepTracker;
+use crate::run::step_map::StepMap;
 use crate::run::{LoadedTree, load_tree, procedure_tree};
 
 /// Largest test file read, bytes: a test file is a few pages of text.
@@ -393,10 +393,13 @@ impl Loader {
             Target::Tree { path, main } => load_tree(path, main.as_deref()),
         };
         let steps = match loaded {
-            Ok(LoadedTree { tree, .. }) => {
-                let (_, log) = StepTracker::new(tree.nodes(), None, false);
-                Some(log.steps().iter().map(|s| s.name.clone()).collect())
-            }
+            Ok(LoadedTree { tree, .. }) => Some(
+                StepMap::of(&tree)
+                    .steps()
+                    .iter()
+                    .map(|s| s.0.clone())
+                    .collect(),
+            ),
             Err(crate::Error::Load(e)) => {
                 self.error(
                     id,

@@ -252,9 +252,9 @@ const CASES: &[Case] = &[
     case("catalogs/missing_tree_file.ron", &[Cmd::Procedures, Cmd::RunLeg], "its tree file", Loc::Here("8:9")),
     case("catalogs/missing_scenario_file.ron", &[Cmd::Procedures, Cmd::RunLeg], "its scenario file", Loc::Here("9:9")),
     case("catalogs/tree_is_a_directory.ron", &[Cmd::Procedures], "is not a regular file", Loc::Here("8:9")),
-    // A valid catalog whose `strips` the leg tree does not place: seen when it is run,
+    // A valid catalog whose `strips` its tree does not place: seen when it is run,
     // at the catalog's `strips`.
-    case("catalogs/tree_strips_mismatch.ron", &[Cmd::RunLeg], "the catalog says 3 strip(s), but the tree", Loc::Here("11:41")),
+    case("catalogs/tree_strips_mismatch.ron", &[Cmd::RunLeg], "the catalog says 3 strip(s), but the tree", Loc::Here("12:41")),
     case("catalogs/syntax_error.ron", &[Cmd::Procedures], "Expected comma", Loc::Here("2:16")),
     case("catalogs/no_procedures.ron", &[Cmd::Procedures], "the catalog lists no procedures", Loc::Here("1:9")),
     case("catalogs/empty.ron", &[Cmd::Procedures], "Expected opening `(`", Loc::Here("1:1")),

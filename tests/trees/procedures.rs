@@ -18,6 +18,14 @@ use redress::treetest::junit::{DOCUMENT, tests_junit};
 use redress::treetest::spec::{Target, TreeTest};
 use redress::treetest::{Options, Totals, run_plan, write_summary};
 
+/// The line (from 1) of `text` that holds `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines()
+        .position(|l| l.contains(needle))
+        .expect("in the text")
+        + 1
+}
+
 fn catalog() -> Catalog {
     Catalog::load(Path::new(DEFAULT_PATH)).expect("the shipped catalog loads")
 }
@@ -129,38 +137,26 @@ fn unknown_procedures_and_bad_catalogs_are_located_errors_with_code_2() {
     std::fs::write(&bad, &text).unwrap();
     let o = redress(&["run", "leg", "--catalog", bad.to_str().unwrap()]);
     assert_eq!(code(&o), 2, "{}", all(&o));
-    let line = text
-        .lines()
-        .position(|l| l.contains("peel_angle_deg: 45.0"))
-        .unwrap()
-        + 1;
+    let line = line_of(&text, "peel_angle_deg: 45.0");
     assert!(
         all(&o).contains(&format!("procedures.ron:{line}:")) && all(&o).contains("90–180"),
         "{}",
         all(&o)
     );
-    // A catalog that says the leg has three strips, when its tree places two.
+    // A wound farther from the leg's usual place than its procedure was checked for.
     let text = std::fs::read_to_string("trees/procedures.ron")
         .unwrap()
-        .replacen("strips: 2,", "strips: 3,", 1)
-        .replace(
-            "\"procedures/",
-            &format!("\"{}/trees/procedures/", env!("CARGO_MANIFEST_DIR")),
-        )
-        .replace(
-            "\"scenarios/",
-            &format!("\"{}/trees/scenarios/", env!("CARGO_MANIFEST_DIR")),
-        );
+        .replacen("strips: 2,", "strips: 2, wound_offset_mm: (30.0, 0.0),", 1);
     std::fs::write(&bad, &text).unwrap();
-    let o = redress(&[
-        "run",
-        "leg",
-        "--catalog",
-        bad.to_str().unwrap(),
-        "--no-record",
-    ]);
+    let o = redress(&["run", "leg", "--catalog", bad.to_str().unwrap()]);
     assert_eq!(code(&o), 2, "{}", all(&o));
-    assert!(all(&o).contains("places 2 strip(s)"), "{}", all(&o));
+    let line = line_of(&text, "wound_offset_mm: (30.0");
+    assert!(
+        all(&o).contains(&format!("procedures.ron:{line}:"))
+            && all(&o).contains("the wound's x on this site must be -20–20 mm"),
+        "{}",
+        all(&o)
+    );
 }
 
 #[test]
@@ -209,6 +205,73 @@ const ABORTS: &str = r#"TreeFile(main: "t", trees: { "t": Tree(root: Fallback([
     Named("lift", Sequence([Action("Wait", { "duration": "100ms" }), Action("AlwaysFailure", {})])),
     Named("abort", Action("SafeAbort", { "reason": "the tape's end would not lift" })),
 ])) })"#;
+
+/// A clinician's strip count and wound place, set in the leg's parameters, run with the
+/// shipped leg tree unchanged: three strips, each a step of its own, and the pad on the
+/// wound where it now is.
+#[test]
+fn the_leg_tree_places_the_strips_asked_for_on_a_wound_moved_from_its_usual_place() {
+    let mut p = catalog().find("leg").expect("leg").clone();
+    p.parameters.strips = 3;
+    p.parameters.wound_offset_mm = (15.0, -10.0);
+    p.check(&p.parameters).expect("within the leg's ranges");
+    let wound = |w: &World| w.sim().expect("simulated").truth().anatomy().wound;
+    let usual = wound(
+        &World::simulated(
+            p.world(None)
+                .map(|mut s| {
+                    s.wound_offset_mm = (0.0, 0.0);
+                    s
+                })
+                .unwrap(),
+            None,
+        )
+        .unwrap(),
+    );
+    let mut loaded = redress::run::procedure_tree(&p).expect("the leg tree loads");
+    let mut world = World::simulated(p.world(None).unwrap(), Some(&p.scenario)).unwrap();
+    let moved = wound(&world) - usual;
+    assert!(
+        (moved.x - 0.015).abs() < 1e-3 && (moved.y + 0.010).abs() < 1e-3,
+        "the world's wound moved by {moved:?} m"
+    );
+    let ran = Run::new(Settings::default())
+        .procedure("leg")
+        .execute(&mut loaded.tree, &mut world)
+        .expect("the tree runs");
+    assert_eq!(
+        ran.outcome.finish,
+        Finish::Done(Status::Success),
+        "{}",
+        ran.report.result
+    );
+    let strips: Vec<(String, bool)> = ran
+        .steps
+        .steps()
+        .iter()
+        .filter(|s| s.name.starts_with("strip_"))
+        .map(|s| {
+            (
+                s.name.clone(),
+                s.status == redress::run::steps::StepStatus::Success,
+            )
+        })
+        .collect();
+    let want: Vec<(String, bool)> = (1..=3).map(|k| (format!("strip_{k}"), true)).collect();
+    assert_eq!(strips, want);
+    let truth = world.sim().unwrap().truth();
+    let placed = truth.strip_reports();
+    assert_eq!(placed.len(), 3);
+    for (k, r) in placed.iter().enumerate() {
+        assert!(r.coverage > 0.9, "strip {}: coverage {}", k + 1, r.coverage);
+    }
+    let pad = truth.gauze_report().expect("a pad on the skin");
+    assert!(
+        pad.offset < 3e-3,
+        "the pad lies {} mm from the moved wound",
+        pad.offset * 1e3
+    );
+}
 
 #[test]
 fn a_safe_abort_backs_both_arms_off_and_reports_what_made_it_abort() {

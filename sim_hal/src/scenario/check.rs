@@ -5,6 +5,10 @@ use super::setting::Scenario;
 use crate::anatomy::TapeRoll;
 use crate::tape::SubstrateKind;
 
+/// How far a scenario may move the wound from its site's usual place, mm: the sites'
+/// skins reach about 100 mm from it on every side (`anatomy/`).
+pub const MAX_WOUND_OFFSET_MM: f64 = 100.0;
+
 impl Scenario {
     /// Values that parse but make no physical sense: (field to point at, message).
     pub(super) fn check(&self) -> Result<(), (&'static str, String)> {
@@ -31,6 +35,21 @@ impl Scenario {
             return Err((
                 "tissue.poisson",
                 format!("tissue.poisson must be in [0, 0.5), found {}", t.poisson),
+            ));
+        }
+        let (x, y) = self.wound_offset_mm;
+        if !(x.is_finite() && y.is_finite() && x.hypot(y) <= MAX_WOUND_OFFSET_MM) {
+            return Err((
+                "wound_offset_mm",
+                format!(
+                    "wound_offset_mm must be within {MAX_WOUND_OFFSET_MM} mm of the site's usual wound, found ({x}, {y})"
+                ),
+            ));
+        }
+        if self.roll.is_some() && (x, y) != (0.0, 0.0) {
+            return Err((
+                "wound_offset_mm",
+                "a roll replaces the skin and stands under the usual wound: leave out `wound_offset_mm` or `roll`".into(),
             ));
         }
         for tape in &self.tapes {

@@ -8,6 +8,7 @@
 //!     mesh: None,              // Some("leg.obj"): a scanned skin instead of the procedural one
 //!     tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45, damping: 60.0, friction: 0.5),
 //!     noise: (ft_force_n: 0.05, ft_torque_nm: 0.002, scan_mm: 0.5),
+//!     wound_offset_mm: (0.0, 0.0), // the wound moved on the skin from the site's usual place
 //!     tapes: [(length_mm: 120.0, width_mm: 25.0, angle_deg: 0.0)],   // around the wound
 //!     gauze: Some((length_mm: 50.0, centre_mm: Some(60.0))),  // under tapes[0]
 //!     held_tape: Some((length_mm: 150.0, width_mm: 25.0)),  // a fresh strip between the grips
@@ -41,6 +42,12 @@
 //! This is the whole-procedure world: an old dressing to peel, a pad to place and tape to
 //! take from the roll, cut and place. A dispenser and `roll` cannot be combined.
 //!
+//! With `wound_offset_mm: (x, y)` the wound is the skin's point closest to the site's
+//! usual wound point moved by x and y (world frame, mm; within [`MAX_WOUND_OFFSET_MM`]).
+//! Everything laid out from the wound moves with it: the `tapes` (the old dressing), a
+//! held tape, the scene camera above it. A dispenser stays where it stands for the usual
+//! wound. A roll stands under the usual wound, so it cannot be combined with an offset.
+//!
 //! With `gauze: Some((length_mm: 50.0, centre_mm: Some(60.0)))` the first strip of `tapes`
 //! is a dressing: a gauze `length_mm` long (default 50 mm) lies under it across its width,
 //! its centre `centre_mm` along the tape from the tape's free end (the end a nail lifts;
@@ -62,6 +69,7 @@ mod load;
 mod noise;
 mod setting;
 
+pub use check::MAX_WOUND_OFFSET_MM;
 pub use fault::{Fault, FaultArm};
 pub use layout::{Gauze, GauzePad, TapeStrip};
 pub use noise::Noise;

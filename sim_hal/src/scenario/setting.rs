@@ -33,6 +33,12 @@ pub struct Scenario {
     /// Sensor noise.
     #[serde(default)]
     pub noise: Noise,
+    /// Where the wound is on the site's skin, from the site's usual wound point: world x
+    /// and y, mm (the skin's point closest to the usual one moved so). The old dressing,
+    /// the held tape and the scene camera follow the wound; the dispenser stands where it
+    /// would for the usual wound (`dispenser.at_mm` is from there).
+    #[serde(default)]
+    pub wound_offset_mm: (f64, f64),
     /// Tape strips on the skin (seen in the cameras' tape masks).
     #[serde(default)]
     pub tapes: Vec<TapeStrip>,
@@ -84,6 +90,7 @@ impl Scenario {
             mesh: None,
             tissue: Tissue::default(),
             noise: Noise::default(),
+            wound_offset_mm: (0.0, 0.0),
             tapes: Vec::new(),
             gauze: None,
             faults: Vec::new(),

@@ -5,9 +5,12 @@
 use std::collections::HashMap;
 
 use super::layout::esc;
-use crate::catalog::Catalog;
+use sim_hal::Site;
+
+use crate::catalog::{Catalog, Pattern};
 use crate::console::access::{Action, may};
 use crate::console::db::{Patient, RunRow, Skin, User};
+use crate::console::words::{WoundAxis, step_name, wound_axes, wound_reach};
 
 /// The list and the form that adds a patient.
 pub fn list(patients: &[Patient], csrf: &str, error: Option<&str>) -> String {
@@ -122,6 +125,7 @@ pub fn patient(
         ));
     }
     let defaults = catalog.find(&chosen).map(|p| p.parameters);
+    let axes = wound_axes(catalog.find(&chosen).map_or(Site::LowerLeg, |p| p.site));
     let d = |f: fn(&crate::catalog::Parameters) -> f64| {
         defaults
             .as_ref()
@@ -129,12 +133,28 @@ pub fn patient(
     };
     if may(user.role, Action::RunProcedures) {
         b.push_str(&format!(
-        r#"<h2>New redressing</h2><form method="get" action="/patients/{id}/preview" class="card run-form" id="run-form"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Dressing</legend><label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><button id="preview-plan" class="big">Preview the strips</button></div></div></form>"#,
+        r#"<h2>New redressing</h2><form method="get" action="/patients/{id}/preview" class="card run-form" id="run-form"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Wound</legend><label>Size, widest (mm) <input name="wound_mm" id="wound_mm" value="{wound}"></label>{woe}<label>{along} <input name="wound_x_mm" id="wound_x_mm" value="{wx}"></label>{wxe}<label>{across} <input name="wound_y_mm" id="wound_y_mm" value="{wy}"></label>{wye}<small class="hint">from the site's usual wound place: {reach}; the preview shows where it lies</small></fieldset><fieldset><legend>Dressing</legend><label>Pattern <select name="pattern" id="pattern">{patterns}</select></label>{pae}<label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label><small class="hint">single: 1, parallel: 1–8, surround: 4</small>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Tape width (mm) <input name="strip_width_mm" id="strip_width_mm" value="{width}"></label>{we}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><button id="preview-plan" class="big">Preview the strips</button></div></div></form>"#,
         id = p.id,
         body = body_picture(catalog, &chosen),
         pe = e("procedure"),
         strips = v("strips", &defaults.map_or(String::new(), |p| p.strips.to_string())),
         se = e("strips"),
+        patterns = pattern_options(&v(
+            "pattern",
+            defaults.map_or("", |p| p.pattern.key())
+        )),
+        pae = e("pattern"),
+        wound = v("wound_mm", &d(|p| p.wound_mm)),
+        woe = e("wound_mm"),
+        along = esc(&axis_label(&axes[0])),
+        wx = v("wound_x_mm", &d(|p| p.wound_offset_mm.0)),
+        wxe = e("wound_x_mm"),
+        across = esc(&axis_label(&axes[1])),
+        wy = v("wound_y_mm", &d(|p| p.wound_offset_mm.1)),
+        wye = e("wound_y_mm"),
+        reach = esc(&catalog.find(&chosen).map_or(String::new(), |p| wound_reach(p.site, p.wound_range_mm))),
+        width = v("strip_width_mm", &d(|p| p.strip_width_mm)),
+        we = e("strip_width_mm"),
         len = v("strip_length_mm", &d(|p| p.strip_length_mm)),
         le = e("strip_length_mm"),
         gauze = v("gauze_mm", &d(|p| p.gauze_mm)),
@@ -162,4 +182,21 @@ pub fn patient(
     }
     b.push_str("</table><script>document.querySelectorAll('.date').forEach(e=>e.textContent=new Date(e.dataset.t*1000).toLocaleString())</script>");
     b
+}
+
+/// The pattern choices, `chosen` selected (as the form sent it, escaped).
+fn pattern_options(chosen: &str) -> String {
+    Pattern::ALL
+        .iter()
+        .map(|p| {
+            let k = p.key();
+            let sel = if k == chosen { " selected" } else { "" };
+            format!(r#"<option value="{k}"{sel}>{k}</option>"#)
+        })
+        .collect()
+}
+
+/// A wound coordinate's form label: "Along the leg (mm, + towards the knee)".
+fn axis_label(a: &WoundAxis) -> String {
+    format!("{} (mm, + {})", step_name(a.name), a.plus)
 }

@@ -6,12 +6,18 @@ use super::patients::RunForm;
 use crate::catalog::Procedure;
 use crate::console::db::Patient;
 use crate::console::preview::{Preview, svg};
+use crate::console::words::wound_place;
 
 /// The form fields the preview carries on to Start.
-pub const CARRIED: [&str; 5] = [
+pub const CARRIED: [&str; 10] = [
     "procedure",
+    "pattern",
     "strips",
     "strip_length_mm",
+    "strip_width_mm",
+    "wound_mm",
+    "wound_x_mm",
+    "wound_y_mm",
     "gauze_mm",
     "spacing_mm",
 ];
@@ -60,11 +66,13 @@ pub fn preview(
         )
     });
     format!(
-        r#"<p>{title} for patient {who}. Nothing moves until Start.</p><div class="cols"><div>{svg}<p class="legend"><span class="swatch good"></span> reachable strip <span class="swatch bad"></span> out of reach <span class="swatch pad"></span> gauze pad (dashed) • red dot: the wound</p></div><div>{verdict}{reach}<dl class="card" id="plan-values"><dt>Pattern</dt><dd>{pattern}, {strips} strip(s)</dd><dt>Strip length</dt><dd>{len:.0} mm</dd><dt>Tape width</dt><dd>{width:.0} mm</dd><dt>Gauze pad</dt><dd>{gauze:.0} mm</dd><dt>Space between strips</dt><dd>{spacing:.0} mm</dd><dt>Force limit while placing</dt><dd>{place:.0} N</dd>{ceiling}</dl><p><a href="/patients/{id}?{back}" id="change">Change the site or dressing</a></p><form method="post" action="/patients/{id}/runs" class="card" id="start-form"><input type="hidden" name="csrf" value="{csrf}">{hidden}<fieldset><legend>Before Start</legend><label><input type="checkbox" name="check_pad" id="check_pad" value="on"> Gauze pad in the gripper</label><label><input type="checkbox" name="check_tape" id="check_tape" value="on"> Tape on the dispenser</label><label><input type="checkbox" name="check_patient" id="check_patient" value="on"> Patient positioned and told</label>{checklist_error}</fieldset><button id="start" class="big">Start</button></form></div></div>"#,
+        r#"<p>{title} for patient {who}. Nothing moves until Start.</p><div class="cols"><div>{svg}<p class="legend"><span class="swatch good"></span> reachable strip <span class="swatch bad"></span> out of reach <span class="swatch pad"></span> gauze pad (dashed) • red: the wound at its size • grey cross: the site's usual wound place</p></div><div>{verdict}{reach}<dl class="card" id="plan-values"><dt>Wound</dt><dd>{wound:.0} mm wide, {wound_at}</dd><dt>Pattern</dt><dd>{pattern}, {strips} strip(s)</dd><dt>Strip length</dt><dd>{len:.0} mm</dd><dt>Tape width</dt><dd>{width:.0} mm</dd><dt>Gauze pad</dt><dd>{gauze:.0} mm</dd><dt>Space between strips</dt><dd>{spacing:.0} mm</dd><dt>Force limit while placing</dt><dd>{place:.0} N</dd>{ceiling}</dl><p><a href="/patients/{id}?{back}" id="change">Change the site or dressing</a></p><form method="post" action="/patients/{id}/runs" class="card" id="start-form"><input type="hidden" name="csrf" value="{csrf}">{hidden}<fieldset><legend>Before Start</legend><label><input type="checkbox" name="check_pad" id="check_pad" value="on"> Gauze pad in the gripper</label><label><input type="checkbox" name="check_tape" id="check_tape" value="on"> Tape on the dispenser</label><label><input type="checkbox" name="check_patient" id="check_patient" value="on"> Patient positioned and told</label>{checklist_error}</fieldset><button id="start" class="big">Start</button></form></div></div>"#,
         title = esc(&procedure.title),
         who = esc(&p.pseudonym),
         svg = svg::draw(plan, params.strip_width_mm),
         reach = svg::reach_list(plan),
+        wound = params.wound_mm,
+        wound_at = esc(&wound_place(procedure.site, params.wound_offset_mm)),
         pattern = params.pattern.key(),
         strips = params.strips,
         len = params.strip_length_mm,

@@ -1,11 +1,20 @@
 //! A finished run's report, for people and for print.
 
+use sim_hal::Site;
+
 use super::layout::esc;
+use crate::catalog::Parameters;
 use crate::console::db::RunRow;
 use crate::console::plain_report::PlainReport;
+use crate::console::words::wound_place;
 
-/// The report's body.
-pub fn report(run: &RunRow, patient: &str, r: Option<&PlainReport>) -> String {
+/// The report's body; `planned` is the dressing the run was started with, on its site.
+pub fn report(
+    run: &RunRow,
+    patient: &str,
+    r: Option<&PlainReport>,
+    planned: Option<(&Parameters, Site)>,
+) -> String {
     let mut b = format!(
         r#"<p class="meta">Patient <b>{}</b> · {} · started by {} · run {}</p>"#,
         esc(patient),
@@ -13,6 +22,18 @@ pub fn report(run: &RunRow, patient: &str, r: Option<&PlainReport>) -> String {
         esc(&run.operator),
         run.id
     );
+    if let Some((p, site)) = planned {
+        b.push_str(&format!(
+            r#"<p id="planned"><b>Planned:</b> a {:.0} mm wound, {}; a {:.0} mm pad and {} {} strip(s) of {:.0} × {:.0} mm.</p>"#,
+            p.wound_mm,
+            esc(&wound_place(site, p.wound_offset_mm)),
+            p.gauze_mm,
+            p.strips,
+            p.pattern.key(),
+            p.strip_length_mm,
+            p.strip_width_mm
+        ));
+    }
     let Some(r) = r else {
         b.push_str(&format!(
             r#"<p id="headline">{}</p>"#,

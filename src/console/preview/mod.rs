@@ -48,6 +48,10 @@ pub struct Preview {
     pub skin: Vec<[Vec3; 3]>,
     /// The wound's centre on the skin.
     pub wound: Vec3,
+    /// The site's usual wound place, which the clinician's offset moves it from.
+    pub usual: Vec3,
+    /// The wound's size (its widest), m.
+    pub wound_size: f64,
     /// Side of the gauze pad, m.
     pub gauze: f64,
     /// The strips, in the order they are placed.
@@ -150,6 +154,8 @@ pub fn preview(procedure: &Procedure) -> Result<Preview, ConsoleError> {
     Ok(Preview {
         skin,
         wound,
+        usual: wound - Vec3::new(params.wound_offset_mm.0, params.wound_offset_mm.1, 0.0) * 1e-3,
+        wound_size: params.wound_mm * 1e-3,
         gauze: params.gauze_mm * 1e-3,
         strips,
     })

@@ -15,7 +15,9 @@ const EVERY: usize = 4;
 /// The preview as an SVG element; `width_mm` is the tape's width.
 pub fn draw(p: &Preview, width_mm: f64) -> String {
     // The window: the wound and every planned point, with a margin.
-    let mut half: f64 = 0.5 * p.gauze + 0.02;
+    let mut half: f64 = (0.5 * p.gauze + 0.02)
+        .max((p.usual.x - p.wound.x).abs() + 0.01)
+        .max((p.usual.y - p.wound.y).abs() + 0.01);
     for s in &p.strips {
         for q in &s.points {
             half = half
@@ -76,10 +78,20 @@ pub fn draw(p: &Preview, width_mm: f64) -> String {
         r##"<polygon id="pad" points="{}" fill="#ffffff" fill-opacity="0.85" stroke="#7a8ca0" stroke-dasharray="4 3"/>"##,
         corners.join(" ")
     ));
+    // The wound at its size, and the site's usual wound place it was moved from.
     let (wx, wy) = px(&p.wound);
+    let r = (0.5 * p.wound_size * scale).max(4.0);
     s.push_str(&format!(
-        r##"<circle cx="{wx:.1}" cy="{wy:.1}" r="5" fill="#b3261e"/>"##
+        r##"<circle id="wound" cx="{wx:.1}" cy="{wy:.1}" r="{r:.1}" fill="#b3261e" fill-opacity="0.6" stroke="#b3261e"/>"##
     ));
+    if (p.usual - p.wound).xy().norm() > 1e-4 {
+        let (ux, uy) = px(&p.usual);
+        s.push_str(&format!(
+            r##"<path id="usual" d="M{:.1},{uy:.1}h12M{ux:.1},{:.1}v12" stroke="#555" stroke-width="2"/>"##,
+            ux - 6.0,
+            uy - 6.0
+        ));
+    }
     let width = (width_mm * 1e-3 * scale).max(3.0);
     for strip in &p.strips {
         let colour = if strip.ok() { "#2e7d32" } else { "#c62828" };

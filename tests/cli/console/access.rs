@@ -1,7 +1,7 @@
 //! Access by role: what clinicians, designers and admins may do, each refusal a 403 page
 //! in plain words; and the admins' audit log, a page at a time.
 
-use super::server::{Server, USER, add_patient, csrf, login, login_as, request};
+use super::server::{LEG_FORM, Server, USER, add_patient, csrf, login, login_as, request};
 
 fn server() -> Server {
     Server::with_users(
@@ -41,7 +41,7 @@ fn each_role_may_do_its_own_work_and_is_refused_the_rest_in_plain_words() {
             .body
             .contains(r#"id="run-form""#)
     );
-    let leg = "procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30";
+    let leg = LEG_FORM;
     let cases = [
         (&dan, "GET", format!("/patients/1/preview?{leg}"), None, 403),
         (

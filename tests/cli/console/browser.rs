@@ -11,12 +11,16 @@ use std::time::{Duration, Instant};
 
 use fantoccini::{Client, ClientBuilder, Locator};
 
-use super::server::{PASSWORD, Server, USER, add_patient, approve_gates, csrf, login, request};
+use super::server::{
+    LEG_FORM, PASSWORD, Server, USER, add_patient, approve_gates, csrf, login, request,
+};
 
 /// The admin of the whole-flow test, who reads the tree and the audit log afterwards.
 const ADMIN: &str = "ada";
 
 const CHROMIUM: &str = "/usr/bin/chromium";
+/// The board's value of the strips' loop index (trees/strips.ron): which strip runs.
+const SLOT: &str = r#"tr[data-key="strips#1/slot"] .value"#;
 const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
 
 /// chromedriver on a free port, and the browser session it drives.
@@ -282,7 +286,8 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
             .await
             .expect("nodes");
         assert!(done.len() > 10, "succeeded nodes drawn: {}", done.len());
-        assert!(text(c, "#board").await.contains("coverage_2"));
+        assert!(text(c, "#board").await.contains("strips#1/coverage"));
+        assert_eq!(text(c, SLOT).await, "1", "the second strip was the last");
         // Back to the second strip's placement with the slider's page.
         c.goto(&format!("http://{}/runs/1/designer?t=180", s.addr))
             .await
@@ -292,7 +297,11 @@ fn browser_whole_flow_login_patient_leg_checklist_start_gates_report() {
             .await
             .expect("nodes");
         assert!(!running.is_empty(), "nodes run 180 s in");
-        assert!(!text(c, "#board").await.contains("coverage_2"), "not yet");
+        assert_eq!(
+            text(c, SLOT).await,
+            "1",
+            "the second strip is placed 180 s in"
+        );
         shot(c, "9-designer-replay").await;
         click(c, Locator::Id("audit-link")).await;
         wait_text(c, "h1", 10, |t| t == "Audit log").await;
@@ -381,7 +390,7 @@ fn browser_designer_view_recolours_the_tree_live_and_offers_the_replay_at_the_en
         "/patients/1/runs",
         Some(&ana),
         Some(&format!(
-            "csrf={token}&procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30&check_pad=on&check_tape=on&check_patient=on"
+            "csrf={token}&{LEG_FORM}&check_pad=on&check_tape=on&check_patient=on"
         )),
     );
     assert_eq!(r.status, 303, "{}", r.body);
@@ -402,8 +411,8 @@ fn browser_designer_view_recolours_the_tree_live_and_offers_the_replay_at_the_en
         let never_at_gate = count("#tree .node.st-i").await;
         shot(c, "11-designer-live").await;
         approve_gates(&s.addr, &ana, &token, 1, 2);
-        let board = wait_text(c, "#board", 300, |t| t.contains("coverage_2")).await;
-        assert!(board.contains("coverage_1"), "{board}");
+        let board = wait_text(c, "#board", 300, |t| t.contains("strips#1/coverage")).await;
+        assert!(board.contains("strips#1/slot"), "{board}");
         wait_text(c, "#state", 30, |t| t == "finished").await;
         let finished = c.find(Locator::Id("finished")).await.expect("the end note");
         assert!(

@@ -4,7 +4,7 @@
 use std::time::{Duration, Instant};
 
 use super::server::{
-    Server, USER, add_patient, approve_gates, csrf, events, login, login_as, request,
+    LEG_FORM, Server, USER, add_patient, approve_gates, csrf, events, login, login_as, request,
 };
 
 /// How many nodes of `page` are drawn in state `c`.
@@ -25,7 +25,7 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
         "/patients/1/runs",
         Some(&cookie),
         Some(&format!(
-            "csrf={token}&procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30&check_pad=on&check_tape=on&check_patient=on"
+            "csrf={token}&{LEG_FORM}&check_pad=on&check_tape=on&check_patient=on"
         )),
     );
     assert_eq!(r.status, 303, "{}", r.body);
@@ -62,11 +62,12 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
     assert!(end.body.contains(r#"id="t-slider""#), "the time slider");
     assert!(drawn(&end.body, 's') > 10, "succeeded nodes drawn");
     assert_eq!(drawn(&end.body, 'R'), 0, "nothing runs at the end");
+    // The strips' loop (trees/strips.ron) counted its two strips in `slot`.
     for key in [
-        "coverage_1",
-        "coverage_2",
+        "strips#1/coverage",
+        "strips#1/slot",
         "pattern",
-        "apply_strip#2/strip_at",
+        "apply_strip#1/strip_at",
     ] {
         assert!(
             end.body.contains(&format!(r#"<tr data-key="{key}">"#)),
@@ -77,7 +78,13 @@ fn the_designer_view_follows_a_run_live_then_replays_its_recording_with_the_boar
     let start = request(&s.addr, "GET", "/runs/1/designer?t=0", Some(&dan), None);
     assert_eq!(start.status, 200, "{}", start.body);
     assert!(drawn(&start.body, 'i') > drawn(&end.body, 'i'));
-    assert!(!start.body.contains(r#"data-key="coverage_1""#));
+    assert!(
+        end.body.contains(
+            r#"<tr data-key="strips#1/slot"><td>strips#1/slot</td><td class="value">1</td>"#
+        ),
+        "the second strip was the last"
+    );
+    assert!(!start.body.contains(r#"data-key="strips#1/coverage""#));
     assert!(
         start.body.contains(r#"data-key="pattern""#),
         "the parameters from the start"

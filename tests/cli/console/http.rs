@@ -2,7 +2,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::server::{Server, add_patient, csrf, events, login, request};
+use super::server::{LEG_FORM, Server, add_patient, csrf, events, login, request, stop};
 
 #[test]
 fn pages_and_events_need_a_login_and_posts_need_the_csrf_token() {
@@ -97,9 +97,7 @@ fn a_run_waits_at_each_gate_until_approved_and_stop_ends_it_with_a_safe_abort_on
     let cookie = login(&s.addr);
     let token = csrf(&request(&s.addr, "GET", "/patients", Some(&cookie), None).body);
     add_patient(&s.addr, &cookie, &token, "P7");
-    let form = format!(
-        "csrf={token}&procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30&check_pad=on&check_tape=on"
-    );
+    let form = format!("csrf={token}&{LEG_FORM}&check_pad=on&check_tape=on");
     let unticked = request(
         &s.addr,
         "POST",
@@ -163,13 +161,7 @@ fn a_run_waits_at_each_gate_until_approved_and_stop_ends_it_with_a_safe_abort_on
     let evs = events(&s.addr, &cookie, 1);
     let last = evs.last().expect("an update");
     assert_eq!(last["state"], "running", "{last}");
-    let stop = request(
-        &s.addr,
-        "POST",
-        "/runs/1/stop",
-        Some(&cookie),
-        Some(&format!("csrf={token}")),
-    );
+    let stop = stop(&s.addr, &cookie, &token, 1);
     assert_eq!(stop.status, 204);
     let deadline = Instant::now() + Duration::from_secs(60);
     let report = loop {

@@ -1,7 +1,7 @@
 //! The preview before Start: the planned strips drawn with their reach, and bad input
 //! on it answered beside the field at fault.
 
-use super::server::{Server, add_patient, csrf, login, request};
+use super::server::{LEG_FORM, Server, add_patient, csrf, events, login, request, stop};
 
 /// A server with patient 1, and its session cookie.
 fn with_a_patient() -> (Server, String) {
@@ -13,19 +13,10 @@ fn with_a_patient() -> (Server, String) {
     (s, cookie)
 }
 
-const LEG: &str = "procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30";
-
 #[test]
 fn the_preview_draws_each_planned_strip_with_its_reach_and_leads_to_the_checklist() {
     let (s, cookie) = with_a_patient();
-    let r = request(
-        &s.addr,
-        "GET",
-        &format!("/patients/1/preview?{LEG}"),
-        Some(&cookie),
-        None,
-    );
-    assert_eq!(r.status, 200, "{}", r.body);
+    let r = preview(&s, &cookie, LEG_FORM);
     let b = &r.body;
     assert_eq!(
         b.matches(r#"<g class="strip""#).count(),
@@ -47,7 +38,7 @@ fn the_preview_draws_each_planned_strip_with_its_reach_and_leads_to_the_checklis
     let long = request(
         &s.addr,
         "GET",
-        "/patients/1/preview?procedure=leg&strips=2&strip_length_mm=300&gauze_mm=50&spacing_mm=30",
+        &format!("/patients/1/preview?{}", with("strip_length_mm", "300")),
         Some(&cookie),
         None,
     );
@@ -65,31 +56,69 @@ fn strip_points(page: &str) -> String {
     page[at..].split('"').next().unwrap_or_default().to_string()
 }
 
+/// The clinician's own strip count and wound place: drawn in the preview, then the run
+/// the shipped leg tree makes of them has a step for each strip.
+#[test]
+fn a_strip_count_and_a_wound_place_of_the_clinicians_are_previewed_and_run() {
+    let (s, cookie) = with_a_patient();
+    let form = with("strips", "4").replace("wound_x_mm=0", "wound_x_mm=15");
+    let r = preview(&s, &cookie, &form);
+    let b = &r.body;
+    assert_eq!(
+        b.matches(r#"<g class="strip""#).count(),
+        4,
+        "four strips drawn"
+    );
+    assert!(b.contains("parallel, 4 strip(s)"), "{b}");
+    assert!(b.contains("30 mm wide, 15 mm towards the knee"), "{b}");
+    assert!(b.contains(r#"id="usual""#), "the usual place is marked");
+    assert!(b.contains(r#"<input type="hidden" name="wound_x_mm" value="15">"#));
+    let token = csrf(b);
+    let started = request(
+        &s.addr,
+        "POST",
+        "/patients/1/runs",
+        Some(&cookie),
+        Some(&format!(
+            "csrf={token}&{form}&check_pad=on&check_tape=on&check_patient=on"
+        )),
+    );
+    assert_eq!(started.status, 303, "{}", started.body);
+    let first = events(&s.addr, &cookie, 1);
+    let steps: Vec<String> = first.first().expect("a live update")["steps"]
+        .as_array()
+        .expect("steps")
+        .iter()
+        .filter_map(|st| st["name"].as_str().map(str::to_owned))
+        .collect();
+    assert_eq!(
+        steps[3..7],
+        ["Strip 1", "Strip 2", "Strip 3", "Strip 4"],
+        "one step per strip asked for: {steps:?}"
+    );
+    let stop = stop(&s.addr, &cookie, &token, 1);
+    assert_eq!(stop.status, 204);
+}
+
 #[test]
 fn bad_input_on_the_preview_is_a_4xx_with_the_error_beside_its_field() {
     let (s, cookie) = with_a_patient();
     let cases = [
-        (
-            "procedure=knee&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30",
-            400,
-            "error-procedure",
-        ),
-        (
-            "procedure=leg&strips=2&strip_length_mm=5&gauze_mm=50&spacing_mm=30",
-            400,
-            "error-strip_length_mm",
-        ),
-        (
-            "procedure=leg&strips=two&strip_length_mm=120&gauze_mm=50&spacing_mm=30",
-            400,
-            "error-strips",
-        ),
-        (
-            "procedure=leg&strips=2&strip_length_mm=NaN&gauze_mm=50&spacing_mm=30",
-            400,
-            "error-strip_length_mm",
-        ),
-        ("procedure=leg", 400, "error-gauze_mm"),
+        (with("procedure", "knee"), 400, "error-procedure"),
+        (with("strip_length_mm", "5"), 400, "error-strip_length_mm"),
+        (with("strips", "two"), 400, "error-strips"),
+        (with("strip_length_mm", "NaN"), 400, "error-strip_length_mm"),
+        ("procedure=leg".to_string(), 400, "error-gauze_mm"),
+        (with("pattern", "zigzag"), 400, "error-pattern"),
+        // A surround pattern frames the pad with four strips: two is refused at the count.
+        (with("pattern", "surround"), 400, "error-strips"),
+        (with("strips", "9"), 400, "error-strips"),
+        // Tape wider than the hand's pinch holds off the roll.
+        (with("strip_width_mm", "50"), 400, "error-strip_width_mm"),
+        // A 40 mm wound under a 50 mm pad: the pad is what must change.
+        (with("wound_mm", "40"), 400, "error-gauze_mm"),
+        (with("wound_x_mm", "30"), 400, "error-wound_x_mm"),
+        (with("wound_y_mm", "-25"), 400, "error-wound_y_mm"),
     ];
     for (query, want, beside) in cases {
         let r = request(
@@ -110,7 +139,7 @@ fn bad_input_on_the_preview_is_a_4xx_with_the_error_beside_its_field() {
         request(
             &s.addr,
             "GET",
-            &format!("/patients/9/preview?{LEG}"),
+            &format!("/patients/9/preview?{LEG_FORM}"),
             Some(&cookie),
             None
         )
@@ -121,7 +150,7 @@ fn bad_input_on_the_preview_is_a_4xx_with_the_error_beside_its_field() {
         request(
             &s.addr,
             "GET",
-            &format!("/patients/1/preview?{LEG}"),
+            &format!("/patients/1/preview?{LEG_FORM}"),
             None,
             None
         )
@@ -129,4 +158,29 @@ fn bad_input_on_the_preview_is_a_4xx_with_the_error_beside_its_field() {
         303,
         "the preview needs a login"
     );
+}
+
+/// Patient 1's preview of `form`, which must be drawn.
+fn preview(s: &Server, cookie: &str, form: &str) -> super::server::Response {
+    let r = request(
+        &s.addr,
+        "GET",
+        &format!("/patients/1/preview?{form}"),
+        Some(cookie),
+        None,
+    );
+    assert_eq!(r.status, 200, "{}", r.body);
+    r
+}
+
+/// The leg's form with one field's value changed.
+fn with(field: &str, value: &str) -> String {
+    LEG_FORM
+        .split('&')
+        .map(|kv| match kv.split_once('=') {
+            Some((k, _)) if k == field => format!("{k}={value}"),
+            _ => kv.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("&")
 }

@@ -8,6 +8,8 @@ use std::time::{Duration, Instant};
 
 pub const USER: &str = "ana";
 pub const PASSWORD: &str = "correct-horse-7";
+/// The new-run form of the catalog's leg, every field as the page fills it in.
+pub const LEG_FORM: &str = "procedure=leg&pattern=parallel&strips=2&strip_length_mm=120&strip_width_mm=25&gauze_mm=50&spacing_mm=30&wound_mm=30&wound_x_mm=0&wound_y_mm=0";
 
 /// A running `redress serve`.
 pub struct Server {
@@ -239,4 +241,15 @@ pub fn approve_gates(addr: &str, cookie: &str, token: &str, run: u32, gates: usi
         );
         assert_eq!(a.status, 204, "{}", a.body);
     }
+}
+
+/// Press STOP on run `run`, over HTTP.
+pub fn stop(addr: &str, cookie: &str, token: &str, run: u32) -> Response {
+    request(
+        addr,
+        "POST",
+        &format!("/runs/{run}/stop"),
+        Some(cookie),
+        Some(&format!("csrf={token}")),
+    )
 }

@@ -61,6 +61,13 @@ impl Surfaces {
             Some(d) => Some(d.stand(&anatomy, scenario.resolution)?),
             None => None,
         };
+        // The dispenser stands where it would for the usual wound: the station's
+        // furniture does not move with the patient's wound.
+        let (dx, dy) = scenario.wound_offset_mm;
+        if (dx, dy) != (0.0, 0.0) {
+            let moved = anatomy.wound + hal::Vec3::new(dx, dy, 0.0) * 1e-3;
+            anatomy.wound = anatomy.mesh.closest(&moved).point;
+        }
         let view = match &dispenser {
             Some(d) => Arc::new(merge(&skin, &d.mesh)?),
             None => skin.clone(),
@@ -81,5 +88,45 @@ impl Surfaces {
             substrate,
             tissue,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::anatomy::{Dispenser, Site};
+
+    #[test]
+    fn a_wound_offset_moves_the_wound_on_the_skin_and_leaves_the_dispenser_standing() {
+        let mut s = Scenario::new(Site::LowerLeg, 0);
+        s.dispenser = Some(Dispenser::default());
+        let usual = Surfaces::of(&s).unwrap();
+        s.wound_offset_mm = (15.0, -10.0);
+        let moved = Surfaces::of(&s).unwrap();
+        let d = moved.anatomy.wound - usual.anatomy.wound;
+        assert!(
+            (d.x - 0.015).abs() < 1e-3 && (d.y + 0.010).abs() < 1e-3,
+            "moved by {d:?} m"
+        );
+        let on_skin = moved.skin.closest(&moved.anatomy.wound).distance.abs();
+        assert!(on_skin < 1e-6, "{on_skin} m off the skin");
+        let axis = |s: &Surfaces| s.dispenser.as_ref().unwrap().arc.axis_point;
+        assert_eq!(axis(&moved), axis(&usual), "the dispenser stays put");
+        // A roll replaces the skin under the usual wound, and the skin ends somewhere.
+        s.roll = Some(crate::anatomy::TapeRoll::new(20.0));
+        s.dispenser = None;
+        let refused = |s: &Scenario| s.validate("s.ron").unwrap_err().to_string();
+        assert!(
+            refused(&s).contains("leave out `wound_offset_mm` or `roll`"),
+            "{}",
+            refused(&s)
+        );
+        s.roll = None;
+        s.wound_offset_mm = (150.0, 0.0);
+        assert!(
+            refused(&s).contains("wound_offset_mm must be within 100 mm"),
+            "{}",
+            refused(&s)
+        );
     }
 }
