@@ -4,16 +4,15 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use bt_core::NodeInfo;
 use hal_drivers::config::{Backend, HalConfig};
 
-use crate::catalog::{Catalog, Procedure};
+use crate::catalog::Catalog;
 use crate::cli::error::CliError;
 use crate::cli::io::{Exit, Io};
 use crate::cli::procedure_arg::{find_procedure, site};
 use crate::cli::site_arg::SiteArg;
 use crate::cli::tree_load::load_tree_printing_warnings;
-use crate::preflight::{Ceiling, Checklist, Target, preflight};
+use crate::preflight::{Checklist, Target, preflight};
 
 /// Arguments of `redress check`.
 #[derive(Debug, clap::Args)]
@@ -65,12 +64,12 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
         (None, None) => None,
     };
     let target = match &loaded {
-        Some((tree, procedure, file)) => target(
+        Some((tree, procedure, file)) => Target::tree(
             tree.nodes(),
             procedure.as_ref(),
             tree.name(),
             file.as_deref(),
-            args.site,
+            site(procedure.as_ref(), args.site).region(),
             args.fragile_skin,
         ),
         None => Target {
@@ -102,40 +101,6 @@ fn real_config(path: &Path) -> Result<HalConfig, CliError> {
         )));
     }
     Ok(config)
-}
-
-/// What the preflight checks for: the tree `name` (with `nodes`) of `file`, or of
-/// `procedure` (its site and force ceiling; `fragile` when its ceiling is the
-/// fragile-skin one).
-pub(super) fn target<'a>(
-    nodes: &'a [NodeInfo],
-    procedure: Option<&Procedure>,
-    name: &str,
-    file: Option<&Path>,
-    given_site: Option<SiteArg>,
-    fragile: bool,
-) -> Target<'a> {
-    let what = match (procedure, file) {
-        (Some(p), _) => format!("the procedure {} (tree {name})", p.id),
-        (None, Some(f)) => format!("the tree {name} ({})", f.display()),
-        (None, None) => format!("the tree {name}"),
-    };
-    let ceiling = procedure
-        .and_then(|p| p.parameters.force_ceiling_n)
-        .map(|newtons| Ceiling {
-            newtons,
-            source: if fragile {
-                "fragile skin".into()
-            } else {
-                "the catalog's force_ceiling_n".into()
-            },
-        });
-    Target {
-        what,
-        nodes: Some(nodes),
-        region: site(procedure, given_site).region(),
-        ceiling,
-    }
 }
 
 /// Run the preflight for `target` and print its checklist to `out`.

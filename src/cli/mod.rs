@@ -72,7 +72,8 @@ enum Command {
     Coverage(coverage::Args),
     /// Run the tree tests (`*.test.ron`) and report which expectations held.
     Test(test::Args),
-    /// Serve the clinician's console, a local web app (patients, preview, live runs).
+    /// Serve the clinician's console, a local web app (patients, preview, live runs), its
+    /// runs in the simulator or, with `--hal`, on a real robot.
     Serve(serve::Args),
     /// Manage the console's users.
     Users(users::Args),

@@ -17,6 +17,7 @@ use crate::cli::io::{Exit, Io};
 use crate::cli::procedure_arg::{find_procedure, site};
 use crate::cli::site_arg::SiteArg;
 use crate::cli::tree_load::load_tree_printing_warnings;
+use crate::preflight;
 use crate::record::default_path;
 use crate::run::tick_loop;
 use crate::run::{Finish, LoadedTree, Recording, Run, Settings, Telemetry, World};
@@ -205,12 +206,12 @@ pub(super) fn run(args: &Args, io: &mut Io<'_>) -> Result<Exit, CliError> {
     if let Some(c) = &real {
         // Nothing moves before every device the tree uses is there, healthy and
         // streaming: the robot is opened only once the preflight has passed.
-        let target = check::target(
+        let target = preflight::Target::tree(
             tree.nodes(),
             procedure,
             tree.name(),
             Some(&file),
-            args.site,
+            site(procedure, args.site).region(),
             args.fragile_skin,
         );
         // On stderr with the run's progress: stdout is the run's report.

@@ -9,6 +9,8 @@
 //! - [`preview`]: each planned strip on the site's skin and whether the arms reach it.
 //! - [`runner`]: a run on its own thread, its live [`live::Snapshot`] for every browser,
 //!   its gates answered by the [`operator::ConsoleOperator`], Stop as a safe abort.
+//! - [`robot`]: which robot runs act on (`--hal`): the simulator, or a real robot opened
+//!   for each run once its preflight passed.
 
 pub mod access;
 mod assets;
@@ -21,6 +23,7 @@ pub mod operator;
 pub mod pages;
 pub mod plain_report;
 pub mod preview;
+pub mod robot;
 pub mod routes;
 pub mod runner;
 mod start_run;
@@ -46,6 +49,8 @@ pub struct Config {
     pub catalog: Option<PathBuf>,
     /// Simulated time per wall time of runs (1: real time).
     pub speed: f64,
+    /// The robot runs act on (`--hal`; the simulator without it).
+    pub robot: robot::ConsoleRobot,
 }
 
 /// The database file in a data folder.
@@ -64,6 +69,7 @@ pub fn state(config: &Config) -> Result<state::AppState, ConsoleError> {
         hub: live::Hub::default(),
         data: config.data.clone(),
         speed: config.speed,
+        robot: config.robot.clone(),
         replays: state::Replays::default(),
     })
 }

@@ -150,6 +150,7 @@ async fn patients_page(
     Ok(Html(page(
         "Patients",
         Some(&user.0),
+        Some(&s.robot),
         &patients::list(&list, &user.0.csrf, None),
     )))
 }
@@ -196,6 +197,7 @@ async fn patients_post(
                 Html(page(
                     "Patients",
                     Some(&user.0),
+                    Some(&s.robot),
                     &patients::list(&list, &user.0.csrf, Some(&m)),
                 )),
             )
@@ -231,6 +233,7 @@ fn patient_html(
     Ok(page(
         &format!("Patient {}", p.pseudonym),
         Some(&user.0),
+        Some(&s.robot),
         &body,
     ))
 }
@@ -238,6 +241,7 @@ fn patient_html(
 /// The preview page of `procedure` (checked) for `p`: planned on a blocking thread, as
 /// planning every strip and checking its reach takes a moment.
 async fn preview_html(
+    s: &AppState,
     user: &LoggedIn,
     p: &Patient,
     procedure: crate::catalog::Procedure,
@@ -256,7 +260,8 @@ async fn preview_html(
     Ok(page(
         &format!("Preview: {}", procedure.title),
         Some(&user.0),
-        &preview::preview(p, &procedure, &plan, form, &user.0.csrf),
+        Some(&s.robot),
+        &preview::preview(p, &procedure, &plan, form, &user.0.csrf, &s.robot),
     ))
 }
 
@@ -274,7 +279,7 @@ async fn preview_page(
                 values: f,
                 ..patients::RunForm::default()
             };
-            Ok(Html(preview_html(&user, &p, procedure, &form).await?).into_response())
+            Ok(Html(preview_html(&s, &user, &p, procedure, &form).await?).into_response())
         }
         Err(form) => Ok((
             axum::http::StatusCode::BAD_REQUEST,
@@ -327,7 +332,7 @@ async fn run_start(
             .into_response()),
         Err(Refused::Checklist(procedure, form)) => Ok((
             axum::http::StatusCode::BAD_REQUEST,
-            Html(preview_html(&user, &p, *procedure, &form).await?),
+            Html(preview_html(&s, &user, &p, *procedure, &form).await?),
         )
             .into_response()),
     }
@@ -360,6 +365,7 @@ async fn run_page(
         return Ok(Html(page(
             &format!("Run {id}: {}", run.procedure),
             Some(&user.0),
+            Some(&s.robot),
             &live_body(&user, id),
         ))
         .into_response());
@@ -395,7 +401,7 @@ async fn designer_page(
         let snap = live.tx.borrow().clone();
         if snap.state != "finished" {
             let body = designer::live(id, &live.tree, &snap.nodes, &snap.board);
-            return Ok(Html(page(&title, Some(&user.0), &body)));
+            return Ok(Html(page(&title, Some(&user.0), Some(&s.robot), &body)));
         }
     }
     let path = run.recording.clone().ok_or_else(|| {
@@ -419,7 +425,7 @@ async fn designer_page(
     }
     let moment = replay.at(t);
     let body = designer::replay(id, &replay, t, &moment);
-    Ok(Html(page(&title, Some(&user.0), &body)))
+    Ok(Html(page(&title, Some(&user.0), Some(&s.robot), &body)))
 }
 
 async fn audit_page(
@@ -444,7 +450,12 @@ async fn audit_page(
     let rows =
         s.db.audit_page((number - 1) * u64::from(audit::PER_PAGE), audit::PER_PAGE)?;
     let body = audit::audit(&rows, number, pages, total);
-    Ok(Html(page("Audit log", Some(&user.0), &body)))
+    Ok(Html(page(
+        "Audit log",
+        Some(&user.0),
+        Some(&s.robot),
+        &body,
+    )))
 }
 
 async fn report_page(
@@ -465,6 +476,7 @@ async fn report_page(
     Ok(Html(page(
         &format!("Report of run {id}"),
         Some(&user.0),
+        Some(&s.robot),
         &format!(
             "{}{}",
             report::report(&run, &patient, r.as_ref()),

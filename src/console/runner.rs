@@ -1,8 +1,10 @@
 //! Starting a run from the console: the procedure with the clinician's parameters in
-//! its simulated world, on a thread of its own (it goes on, and is recorded, whatever the
-//! browsers do), its live snapshot published as it goes, its end written to the history.
+//! its simulated world, or on the real robot once its preflight passed (`--hal`), on a
+//! thread of its own (it goes on, and is recorded, whatever the browsers do), its live
+//! snapshot published as it goes, its end (or why the robot was not started) written to
+//! the history.
 
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
@@ -17,6 +19,7 @@ use crate::console::error::ConsoleError;
 use crate::console::live::{LiveRun, LiveStep, Snapshot};
 use crate::console::operator::ConsoleOperator;
 use crate::console::plain_report::plain;
+use crate::console::robot::{Claim, ConsoleRobot};
 use crate::console::words::{activity, step_name};
 use crate::record::same_value;
 use crate::run::{Ran, Recording, Run, Settings, TickHook, World, procedure_tree};
@@ -125,18 +128,19 @@ pub struct Start {
     pub recording: std::path::PathBuf,
     /// Simulated time per wall time.
     pub speed: f64,
+    /// The robot to run on.
+    pub robot: ConsoleRobot,
+    /// The run's hold on it, released when the run ends.
+    pub claim: Claim,
+    /// Whether the procedure's ceiling is the fragile-skin one (for the preflight).
+    pub fragile_skin: bool,
 }
 
 /// Start the run on its own thread; the live handle is returned at once.
 pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
     let mut loaded = procedure_tree(&s.procedure)?;
-    let mut world = World::simulated(
-        s.procedure.world(None).map_err(crate::Error::from)?,
-        Some(&s.procedure.scenario),
-    )?;
-    if let Some(c) = s.procedure.parameters.force_ceiling_n {
-        world.set_ceiling(c)?;
-    }
+    let opening = s.robot.opening(&s.procedure)?;
+    let region = opening.region(&s.procedure);
     let nodes = loaded.tree.nodes().to_vec();
     let step_of = steps_of(&nodes);
     let params = s.procedure.parameters;
@@ -146,9 +150,12 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
             .map_or(params.placement_force_limit_n, |c| {
                 c.min(params.placement_force_limit_n)
             }),
-        skin_n: world.region.max_force(),
+        skin_n: region.max_force(),
     };
-    let first = first_snapshot(s.run_id, &nodes, &step_of, &limits);
+    let mut first = first_snapshot(s.run_id, &nodes, &step_of, &limits);
+    if opening.is_real() {
+        first.activity = "Checking the real robot before it moves".into();
+    }
     let (tx, _) = watch::channel(first.clone());
     let operator = Arc::new(ConsoleOperator::default());
     let stop = Arc::new(AtomicBool::new(false));
@@ -175,7 +182,7 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
     })
     .procedure(&s.procedure.id)
     .operator(operator)
-    .stop_with_abort(stop)
+    .stop_with_abort(stop.clone())
     .each_tick(publisher(live.clone(), snap.clone(), s.speed))
     .record(Recording {
         path: s.recording.clone(),
@@ -190,9 +197,22 @@ pub fn start(s: Start) -> Result<Arc<LiveRun>, ConsoleError> {
         snap,
         live: live.clone(),
     };
+    let name = loaded.tree.name().to_owned();
+    let (procedure, fragile, claim) = (s.procedure, s.fragile_skin, s.claim);
     std::thread::spawn(move || {
-        let mut tree = loaded.tree;
-        end.write(run.execute(&mut tree, &mut world));
+        // Held until the run has ended: no second run drives the same arms meanwhile.
+        let _claim = claim;
+        match opening.open(&procedure, &nodes, &name, fragile, &stop) {
+            Ok(mut world) => {
+                let mut tree = loaded.tree;
+                end.write(run.execute(&mut tree, &mut world));
+            }
+            Err(why) => {
+                // Nothing was recorded: the file reserved for it would stay empty.
+                let _ = std::fs::remove_file(&s.recording);
+                end.finish(&why, "", None);
+            }
+        }
     });
     Ok(live)
 }
@@ -267,7 +287,7 @@ fn publisher(live: Arc<LiveRun>, snap: Arc<Mutex<Snapshot>>, speed: f64) -> Tick
         let question = live.operator.pending();
         let changed = question != sn.question;
         sn.question = question;
-        sn.state = if live.stop.load(std::sync::atomic::Ordering::Relaxed) {
+        sn.state = if live.stop.load(Ordering::Relaxed) {
             "stopping"
         } else if sn.question.is_some() {
             "waiting"
@@ -281,9 +301,12 @@ fn publisher(live: Arc<LiveRun>, snap: Arc<Mutex<Snapshot>>, speed: f64) -> Tick
         }
         drop(guard);
         // Paced so a clinician can watch (`--speed`): wall time no less than robot time
-        // divided by the speed.
+        // divided by the speed. A real robot keeps its own time: a sleep here would only
+        // hold up its control loop.
         let due = Duration::from_secs_f64(t.as_secs_f64() / speed);
-        if let Some(left) = due.checked_sub(wall.elapsed()) {
+        if world.sim().is_some()
+            && let Some(left) = due.checked_sub(wall.elapsed())
+        {
             std::thread::sleep(left.min(Duration::from_millis(50)));
         }
     })
@@ -321,7 +344,6 @@ struct Ending {
 impl Ending {
     /// Write the run's end, as it ended or why it could not go on.
     fn write(self, result: Result<Ran, crate::Error>) {
-        let run_id = self.run_id;
         let (outcome, report, recording) = match result {
             Ok(ran) => {
                 let r = plain(&ran, self.limits.skin_n, self.limits.force_n, self.strips);
@@ -331,17 +353,21 @@ impl Ending {
             }
             Err(e) => (format!("The run could not go on: {e}"), String::new(), None),
         };
-        if let Err(e) = self
-            .db
-            .end_run(run_id, &outcome, &report, recording.as_deref())
-        {
+        self.finish(&outcome, &report, recording.as_deref());
+    }
+
+    /// Complete the run's row with `outcome` (in words), its `report` (JSON, or empty)
+    /// and its recording, and send the last snapshot.
+    fn finish(self, outcome: &str, report: &str, recording: Option<&str>) {
+        let run_id = self.run_id;
+        if let Err(e) = self.db.end_run(run_id, outcome, report, recording) {
             eprintln!("error: run {run_id}: {e}");
         }
         let mut sn = lock(&self.snap);
         sn.state = "finished";
         sn.question = None;
         sn.activity = "Finished".into();
-        sn.outcome = Some(outcome);
+        sn.outcome = Some(outcome.to_owned());
         sn.seq += 1;
         self.live.tx.send_replace(sn.clone());
     }

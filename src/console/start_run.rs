@@ -1,6 +1,6 @@
 //! The new-run form: its fields checked against the catalog's ranges (each error beside
-//! its field) for the preview, the checklist ticked, then the run started and its
-//! history row written.
+//! its field) for the preview, the checklist ticked and the robot free, then the run
+//! started and its history row written.
 
 use std::collections::HashMap;
 
@@ -8,6 +8,7 @@ use crate::catalog::Procedure;
 use crate::console::db::{Patient, Skin, User};
 use crate::console::error::ConsoleError;
 use crate::console::pages::patients::RunForm;
+use crate::console::robot::ConsoleRobot;
 use crate::console::runner;
 use crate::console::state::AppState;
 use crate::output_file::create_new_numbered;
@@ -117,13 +118,23 @@ pub fn start(
         Ok(pr) => pr,
         Err(form) => return Ok(Err(Refused::Form(form))),
     };
-    if let Some(why) = unticked(f) {
-        let form = RunForm {
-            values: f.clone(),
-            errors: HashMap::from([("checklist".to_string(), why)]),
-        };
-        return Ok(Err(Refused::Checklist(Box::new(procedure), form)));
-    }
+    let claim = match unticked(f) {
+        Some(why) => Err(why),
+        None => s.robot.claim().ok_or_else(|| {
+            "the real robot is busy with another run: Start again once that run has ended"
+                .to_string()
+        }),
+    };
+    let claim = match claim {
+        Ok(c) => c,
+        Err(why) => {
+            let form = RunForm {
+                values: f.clone(),
+                errors: HashMap::from([("checklist".to_string(), why)]),
+            };
+            return Ok(Err(Refused::Checklist(Box::new(procedure), form)));
+        }
+    };
     let id = procedure.id.clone();
     let params = procedure.parameters;
     let json = serde_json::to_string(&params).map_err(crate::Error::from)?;
@@ -140,12 +151,20 @@ pub fn start(
         procedure,
         recording,
         speed: s.speed,
+        robot: s.robot.clone(),
+        claim,
+        fragile_skin: p.skin == Skin::Fragile,
     })?;
     s.hub.insert(run_id, live);
+    // The audit says which robot a run moved: the history's row has no place for it.
+    let on = match &s.robot {
+        ConsoleRobot::Real(r) => format!(" on the real robot ({})", r.file.display()),
+        ConsoleRobot::Simulator(_) => String::new(),
+    };
     s.db.audit(
         Some(&user.name),
         "start",
-        &format!("run {run_id}: {id} on patient {}", p.pseudonym),
+        &format!("run {run_id}: {id} on patient {}{on}", p.pseudonym),
     )?;
     Ok(Ok(run_id))
 }

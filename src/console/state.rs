@@ -8,6 +8,7 @@ use crate::console::db::Db;
 use crate::console::designer::replay::Replay;
 use crate::console::error::ConsoleError;
 use crate::console::live::Hub;
+use crate::console::robot::ConsoleRobot;
 
 /// The server's state: records, the catalog, the runs in progress and where files go.
 #[derive(Clone)]
@@ -22,6 +23,8 @@ pub struct AppState {
     pub data: PathBuf,
     /// Simulated time per wall time of console runs (1: real time).
     pub speed: f64,
+    /// The robot console runs act on: the simulator, or a real one (`--hal`).
+    pub robot: ConsoleRobot,
     /// The recordings the designer view replayed last, by run id (read once each).
     pub replays: Replays,
 }

@@ -2,7 +2,8 @@
 //! devices the tree uses configured and nothing it needs only the simulator has, every
 //! configured device open, healthy and streaming at its rate, the rig calibrated and the
 //! force limits set — as a checklist of items that pass or fail, each line giving the
-//! value next to its limit (`redress check`, and `redress run --hal` before it starts).
+//! value next to its limit (`redress check`, and `redress run --hal` and the console's
+//! runs of `redress serve --hal` before they start).
 
 mod calibration;
 mod checklist;
@@ -10,31 +11,18 @@ mod configured;
 mod exist;
 mod force_limits;
 mod streams;
+mod target;
 mod uses;
 
-use bt_core::NodeInfo;
-use hal::safety::BodyRegion;
 use hal_drivers::config::HalConfig;
 
 pub use checklist::{Checklist, Item, Line};
 pub use force_limits::Ceiling;
 pub use streams::MIN_RATE_FRACTION;
+pub use target::Target;
 pub use uses::{Use, User, devices_used};
 
 use crate::error::Error;
-
-/// What the configuration is checked for.
-#[derive(Clone, Debug)]
-pub struct Target<'a> {
-    /// What is to run, in words ("the procedure leg", "the tree sensors_check").
-    pub what: String,
-    /// The nodes of its tree (`Tree::nodes`), when a tree is to run.
-    pub nodes: Option<&'a [NodeInfo]>,
-    /// The body region the safety envelope's limit is for.
-    pub region: BodyRegion,
-    /// The operator's ceiling, when one is set.
-    pub ceiling: Option<Ceiling>,
-}
 
 /// Check `config` for `target`: every item, whatever the ones before found. Opens every
 /// configured device for a few seconds at most and closes them again.

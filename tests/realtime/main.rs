@@ -1,5 +1,6 @@
 //! The real-robot drivers behind `--hal` talking to fake devices on loopback (an ATI Net
-//! F/T and an RH56 hand over Modbus-TCP), and their preflight (`redress check`).
+//! F/T and an RH56 hand over Modbus-TCP), their preflight (`redress check`), and a
+//! console run on them (`redress serve --hal`).
 //!
 //! Their verdicts depend on the wall clock: a fake F/T streams 7000 records/s and the
 //! hand is polled every 10 ms. They have their own test binary, and take turns in it, so
@@ -9,8 +10,13 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+// The console's test server, for `redress serve --hal` on the fakes.
+#[allow(dead_code)]
+#[path = "../cli/console/server.rs"]
+mod console_server;
 
 mod check;
+mod console;
 mod real_hal;
 mod rig;
 

@@ -2,6 +2,7 @@
 
 use crate::console::access::{Action, may};
 use crate::console::db::User;
+use crate::console::robot::ConsoleRobot;
 
 /// Escape text for HTML.
 pub fn esc(s: &str) -> String {
@@ -19,8 +20,9 @@ pub fn esc(s: &str) -> String {
     o
 }
 
-/// A page: the header with the user and the CSRF token (for scripts), then `body`.
-pub fn page(title: &str, user: Option<&User>, body: &str) -> String {
+/// A page: the header with the robot runs act on, the user and the CSRF token (for
+/// scripts), then `body`.
+pub fn page(title: &str, user: Option<&User>, robot: Option<&ConsoleRobot>, body: &str) -> String {
     let (who, csrf) = match user {
         Some(u) => (
             format!(
@@ -38,8 +40,25 @@ pub fn page(title: &str, user: Option<&User>, body: &str) -> String {
         ),
         None => (String::new(), String::new()),
     };
+    let robot = robot.map_or(String::new(), badge);
     format!(
-        r#"<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="csrf" content="{csrf}"><title>{t} — redress</title><link rel="stylesheet" href="/assets/console.css"></head><body><header><a href="/patients" class="brand">redress console</a>{who}</header><main><h1>{t}</h1>{body}</main></body></html>"#,
+        r#"<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="csrf" content="{csrf}"><title>{t} — redress</title><link rel="stylesheet" href="/assets/console.css"></head><body><header><a href="/patients" class="brand">redress console</a>{robot}{who}</header><main><h1>{t}</h1>{body}</main></body></html>"#,
         t = esc(title)
+    )
+}
+
+/// Which robot runs act on, so that a clinician knows before Start whether arms move.
+fn badge(robot: &ConsoleRobot) -> String {
+    let (class, title) = if robot.is_real() {
+        (
+            "real",
+            "Runs move the real robot's arms, each once its preflight passed",
+        )
+    } else {
+        ("sim", "Runs are simulated: no arm moves")
+    };
+    format!(
+        r#"<span class="robot {class}" id="robot" title="{title}">{}</span>"#,
+        esc(&robot.label())
     )
 }

@@ -10,6 +10,7 @@ pub fn login(error: Option<&str>) -> String {
     page(
         "Log in",
         None,
+        None,
         &format!(
             r#"{err}<form method="post" action="/login" class="card"><label>Name <input name="name" id="name" required maxlength="64" autocomplete="username"></label><label>Password <input type="password" name="password" id="password" required maxlength="256" autocomplete="current-password"></label><button id="login">Log in</button></form>"#
         ),

@@ -6,6 +6,7 @@ use super::patients::RunForm;
 use crate::catalog::Procedure;
 use crate::console::db::Patient;
 use crate::console::preview::{Preview, svg};
+use crate::console::robot::ConsoleRobot;
 
 /// The form fields the preview carries on to Start.
 pub const CARRIED: [&str; 5] = [
@@ -16,14 +17,15 @@ pub const CARRIED: [&str; 5] = [
     "spacing_mm",
 ];
 
-/// The preview of `procedure` (as checked) for patient `p`; `form` holds the values as
-/// typed and the checklist's error, if any.
+/// The preview of `procedure` (as checked) for patient `p` on `robot`; `form` holds the
+/// values as typed and the checklist's error, if any.
 pub fn preview(
     p: &Patient,
     procedure: &Procedure,
     plan: &Preview,
     form: &RunForm,
     csrf: &str,
+    robot: &ConsoleRobot,
 ) -> String {
     let params = procedure.parameters;
     let verdict = if plan.ok() {
@@ -59,8 +61,19 @@ pub fn preview(
             esc(m)
         )
     });
+    let on = if robot.is_real() {
+        format!(
+            r#"<p class="bad" id="robot-note">Start moves the arms of {}, once its check before moving has passed.</p>"#,
+            esc(&robot.named())
+        )
+    } else {
+        format!(
+            r#"<p id="robot-note">Runs in {}: no arm moves.</p>"#,
+            esc(&robot.named())
+        )
+    };
     format!(
-        r#"<p>{title} for patient {who}. Nothing moves until Start.</p><div class="cols"><div>{svg}<p class="legend"><span class="swatch good"></span> reachable strip <span class="swatch bad"></span> out of reach <span class="swatch pad"></span> gauze pad (dashed) • red dot: the wound</p></div><div>{verdict}{reach}<dl class="card" id="plan-values"><dt>Pattern</dt><dd>{pattern}, {strips} strip(s)</dd><dt>Strip length</dt><dd>{len:.0} mm</dd><dt>Tape width</dt><dd>{width:.0} mm</dd><dt>Gauze pad</dt><dd>{gauze:.0} mm</dd><dt>Space between strips</dt><dd>{spacing:.0} mm</dd><dt>Force limit while placing</dt><dd>{place:.0} N</dd>{ceiling}</dl><p><a href="/patients/{id}?{back}" id="change">Change the site or dressing</a></p><form method="post" action="/patients/{id}/runs" class="card" id="start-form"><input type="hidden" name="csrf" value="{csrf}">{hidden}<fieldset><legend>Before Start</legend><label><input type="checkbox" name="check_pad" id="check_pad" value="on"> Gauze pad in the gripper</label><label><input type="checkbox" name="check_tape" id="check_tape" value="on"> Tape on the dispenser</label><label><input type="checkbox" name="check_patient" id="check_patient" value="on"> Patient positioned and told</label>{checklist_error}</fieldset><button id="start" class="big">Start</button></form></div></div>"#,
+        r#"<p>{title} for patient {who}. Nothing moves until Start.</p>{on}<div class="cols"><div>{svg}<p class="legend"><span class="swatch good"></span> reachable strip <span class="swatch bad"></span> out of reach <span class="swatch pad"></span> gauze pad (dashed) • red dot: the wound</p></div><div>{verdict}{reach}<dl class="card" id="plan-values"><dt>Pattern</dt><dd>{pattern}, {strips} strip(s)</dd><dt>Strip length</dt><dd>{len:.0} mm</dd><dt>Tape width</dt><dd>{width:.0} mm</dd><dt>Gauze pad</dt><dd>{gauze:.0} mm</dd><dt>Space between strips</dt><dd>{spacing:.0} mm</dd><dt>Force limit while placing</dt><dd>{place:.0} N</dd>{ceiling}</dl><p><a href="/patients/{id}?{back}" id="change">Change the site or dressing</a></p><form method="post" action="/patients/{id}/runs" class="card" id="start-form"><input type="hidden" name="csrf" value="{csrf}">{hidden}<fieldset><legend>Before Start</legend><label><input type="checkbox" name="check_pad" id="check_pad" value="on"> Gauze pad in the gripper</label><label><input type="checkbox" name="check_tape" id="check_tape" value="on"> Tape on the dispenser</label><label><input type="checkbox" name="check_patient" id="check_patient" value="on"> Patient positioned and told</label>{checklist_error}</fieldset><button id="start" class="big">Start</button></form></div></div>"#,
         title = esc(&procedure.title),
         who = esc(&p.pseudonym),
         svg = svg::draw(plan, params.strip_width_mm),

@@ -33,6 +33,22 @@ impl Server {
     /// [`PASSWORD`].
     pub fn with_users(speed: &str, users: &[(&str, &str)]) -> Server {
         let data = tempfile::tempdir().expect("a temp dir");
+        Server::launch(data, users, &["--speed", speed])
+    }
+
+    /// A server with one clinician and the HAL configuration `text` (`--hal`, written to
+    /// `hal.ron` beside the data folder's records), with `more` arguments.
+    pub fn with_hal(text: &str, more: &[&str]) -> Server {
+        let data = tempfile::tempdir().expect("a temp dir");
+        let hal = data.path().join("hal.ron");
+        std::fs::write(&hal, text).expect("the HAL file is written");
+        let mut args = vec!["--hal", hal.to_str().expect("utf-8")];
+        args.extend_from_slice(more);
+        Server::launch(data, &[(USER, "clinician")], &args)
+    }
+
+    /// `redress serve` on a free port with `args`, its data in `data`, with `users`.
+    fn launch(data: tempfile::TempDir, users: &[(&str, &str)], args: &[&str]) -> Server {
         let dir = data.path().to_str().expect("utf-8").to_owned();
         for (name, role) in users {
             let mut add = Command::new(env!("CARGO_BIN_EXE_redress"))
@@ -58,15 +74,8 @@ impl Server {
             assert!(add.wait().expect("ends").success(), "users add succeeds");
         }
         let mut child = Command::new(env!("CARGO_BIN_EXE_redress"))
-            .args([
-                "serve",
-                "--addr",
-                "127.0.0.1:0",
-                "--speed",
-                speed,
-                "--data",
-                &dir,
-            ])
+            .args(["serve", "--addr", "127.0.0.1:0", "--data", &dir])
+            .args(args)
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
