@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use crate::console_server::{Server, add_patient, csrf, events, login, request};
+use crate::console_server::{LEG_FORM, Server, add_patient, csrf, events, login, request};
 use crate::rig::rig;
 
 /// A tree with the catalog's blackboard keys and one `strip_N` step (so that a procedure
@@ -60,9 +60,10 @@ fn a_console_run_on_the_drivers_passes_its_preflight_and_moves_the_hand() {
     let cookie = login(&s.addr);
     let token = csrf(&request(&s.addr, "GET", "/patients", Some(&cookie), None).body);
     add_patient(&s.addr, &cookie, &token, "P1");
-    let form = format!(
-        "csrf={token}&procedure=bench&strips=1&strip_length_mm=120&gauze_mm=50&spacing_mm=30&check_pad=on&check_tape=on&check_patient=on"
-    );
+    let bench = LEG_FORM
+        .replace("procedure=leg", "procedure=bench")
+        .replace("strips=2", "strips=1");
+    let form = format!("csrf={token}&{bench}&check_pad=on&check_tape=on&check_patient=on");
     // A stalled fake can fail the preflight's rate check (see `crate::ATTEMPTS`): a
     // refused run lets go of the robot, so the next attempt is a new run.
     let mut outcome = String::new();

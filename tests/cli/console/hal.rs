@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use std::process::{Command, Output, Stdio};
 
-use super::server::{Server, add_patient, approve_gates, csrf, events, login, request};
+use super::server::{LEG_FORM, Server, add_patient, approve_gates, csrf, events, login, request};
 use crate::common::{all, code, redress, stderr, stdout};
 
 /// `redress serve ARGS` on a free port, which must exit by itself within 60 s (a server
@@ -35,7 +35,6 @@ fn serve_exits(args: &[&str]) -> Output {
     child.wait_with_output().expect("ends")
 }
 
-const LEG: &str = "procedure=leg&strips=2&strip_length_mm=120&gauze_mm=50&spacing_mm=30";
 const TICKED: &str = "check_pad=on&check_tape=on&check_patient=on";
 
 /// The line of `text` that holds `needle`, for comparing two commands' messages.
@@ -132,7 +131,7 @@ fn a_simulator_hal_file_runs_the_procedure_in_the_simulator_to_the_end() {
     let preview = request(
         &s.addr,
         "GET",
-        &format!("/patients/1/preview?{LEG}"),
+        &format!("/patients/1/preview?{LEG_FORM}"),
         Some(&cookie),
         None,
     );
@@ -147,7 +146,7 @@ fn a_simulator_hal_file_runs_the_procedure_in_the_simulator_to_the_end() {
         "POST",
         "/patients/1/runs",
         Some(&cookie),
-        Some(&format!("csrf={token}&{LEG}&{TICKED}")),
+        Some(&format!("csrf={token}&{LEG_FORM}&{TICKED}")),
     );
     assert_eq!(r.status, 303, "{}", r.body);
     approve_gates(&s.addr, &cookie, &token, 1, 2);
@@ -195,7 +194,7 @@ fn a_real_robot_whose_devices_do_not_answer_refuses_each_run_in_words_and_the_se
     let preview = request(
         &s.addr,
         "GET",
-        &format!("/patients/1/preview?{LEG}"),
+        &format!("/patients/1/preview?{LEG_FORM}"),
         Some(&cookie),
         None,
     );
@@ -213,7 +212,7 @@ fn a_real_robot_whose_devices_do_not_answer_refuses_each_run_in_words_and_the_se
             "POST",
             "/patients/1/runs",
             Some(&cookie),
-            Some(&format!("csrf={token}&{LEG}&{TICKED}")),
+            Some(&format!("csrf={token}&{LEG_FORM}&{TICKED}")),
         );
         assert_eq!(r.status, 303, "run {run}: {}", r.body);
         assert_eq!(r.header("location"), Some(format!("/runs/{run}").as_str()));
