@@ -196,6 +196,14 @@ async fn start_leg(c: &Client, id: &str, screens: bool) {
     click(c, Locator::Css("#body .site[data-site=leg] circle")).await;
     if screens {
         shot(c, "3-patient-and-new-run").await;
+        // The form below the body picture: the wound, the dressing, the preview button.
+        c.execute(
+            "document.getElementById('wound_mm').closest('fieldset').scrollIntoView()",
+            vec![],
+        )
+        .await
+        .expect("scrolled");
+        shot(c, "3a-new-run-form").await;
     }
     click(c, Locator::Id("preview-plan")).await;
     wait_text(c, "h1", 30, |t| t.starts_with("Preview")).await;
