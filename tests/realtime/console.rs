@@ -3,9 +3,8 @@
 //! real robot and drives the fake hand.
 
 use std::path::Path;
-use std::time::{Duration, Instant};
 
-use crate::console_server::{LEG_FORM, Server, add_patient, csrf, events, login, request};
+use crate::console_server::{LEG_FORM, Server, add_patient, csrf, finished, login, request};
 use crate::rig::rig;
 
 /// A tree with the catalog's blackboard keys and one `strip_N` step (so that a procedure
@@ -76,14 +75,7 @@ fn a_console_run_on_the_drivers_passes_its_preflight_and_moves_the_hand() {
             Some(&form),
         );
         assert_eq!(r.status, 303, "{}", r.body);
-        let deadline = Instant::now() + Duration::from_secs(60);
-        let last = loop {
-            let last = events(&s.addr, &cookie, run).pop().expect("a snapshot");
-            if last["state"] == "finished" {
-                break last;
-            }
-            assert!(Instant::now() < deadline, "run {run} never ended: {last}");
-        };
+        let last = finished(&s.addr, &cookie, run, 60);
         outcome = last["outcome"].as_str().unwrap_or_default().to_owned();
         if !outcome.contains("not started") {
             assert!(

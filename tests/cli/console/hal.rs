@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use std::process::{Command, Output, Stdio};
 
-use super::server::{LEG_FORM, Server, add_patient, approve_gates, csrf, events, login, request};
+use super::server::{LEG_FORM, Server, add_patient, approve_gates, csrf, finished, login, request};
 use crate::common::{all, code, redress, stderr, stdout};
 
 /// `redress serve ARGS` on a free port, which must exit by itself within 60 s (a server
@@ -218,14 +218,7 @@ fn a_real_robot_whose_devices_do_not_answer_refuses_each_run_in_words_and_the_se
         assert_eq!(r.header("location"), Some(format!("/runs/{run}").as_str()));
         let live = request(&s.addr, "GET", &format!("/runs/{run}"), Some(&cookie), None);
         assert_eq!(live.status, 200, "the live page: {}", live.body);
-        let deadline = Instant::now() + Duration::from_secs(60);
-        let last = loop {
-            let last = events(&s.addr, &cookie, run).pop().expect("a snapshot");
-            if last["state"] == "finished" {
-                break last;
-            }
-            assert!(Instant::now() < deadline, "run {run} never ended: {last}");
-        };
+        let last = finished(&s.addr, &cookie, run, 60);
         let outcome = last["outcome"].as_str().expect("an outcome").to_owned();
         println!("run {run}: {outcome}");
         for words in [

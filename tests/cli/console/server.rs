@@ -262,3 +262,15 @@ pub fn stop(addr: &str, cookie: &str, token: &str, run: u32) -> Response {
         Some(&format!("csrf={token}")),
     )
 }
+
+/// The last snapshot of run `run` once it has finished (a failure after `secs`).
+pub fn finished(addr: &str, cookie: &str, run: u32, secs: u64) -> serde_json::Value {
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    loop {
+        let last = events(addr, cookie, run).pop().expect("a snapshot");
+        if last["state"] == "finished" {
+            return last;
+        }
+        assert!(Instant::now() < deadline, "run {run} never ended: {last}");
+    }
+}
