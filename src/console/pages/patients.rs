@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use super::layout::esc;
 use sim_hal::Site;
 
-use crate::catalog::{Catalog, Pattern};
+use crate::catalog::{Catalog, Pattern, Procedure};
 use crate::console::access::{Action, may};
 use crate::console::db::{Patient, RunRow, Skin, User};
 use crate::console::words::{WoundAxis, step_name, wound_axes, wound_reach};
@@ -56,7 +56,7 @@ fn body_picture(catalog: &Catalog, chosen: &str) -> String {
         let (x, y) = site_spot(&p.id);
         let on = if p.id == chosen { " chosen" } else { "" };
         s.push_str(&format!(
-            r#"<g class="site{on}" data-site="{id}" onclick="document.getElementById('site-{id}').checked=true;document.querySelectorAll('#body .site').forEach(g=>g.classList.toggle('chosen',g.dataset.site=='{id}'))"><circle cx="{x}" cy="{y}" r="9"/><text x="{tx}" y="{ty}">{id}</text></g>"#,
+            r#"<g class="site{on}" data-site="{id}" onclick="document.getElementById('site-{id}').click();document.querySelectorAll('#body .site').forEach(g=>g.classList.toggle('chosen',g.dataset.site=='{id}'))"><circle cx="{x}" cy="{y}" r="9"/><text x="{tx}" y="{ty}">{id}</text></g>"#,
             id = esc(&p.id),
             tx = x + 12,
             ty = y + 4
@@ -118,9 +118,10 @@ pub fn patient(
     let mut radios = String::new();
     for pr in &catalog.procedures {
         radios.push_str(&format!(
-            r#"<label><input type="radio" name="procedure" id="site-{id}" value="{id}"{c}> {t}</label>"#,
+            r#"<label><input type="radio" name="procedure" id="site-{id}" value="{id}" data-site-form="{f}"{c}> {t}</label>"#,
             id = esc(&pr.id),
             t = esc(&pr.title),
+            f = esc(&site_form(pr).to_string()),
             c = if pr.id == chosen { " checked" } else { "" }
         ));
     }
@@ -133,7 +134,7 @@ pub fn patient(
     };
     if may(user.role, Action::RunProcedures) {
         b.push_str(&format!(
-        r#"<h2>New redressing</h2><form method="get" action="/patients/{id}/preview" class="card run-form" id="run-form"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Wound</legend><label>Size, widest (mm) <input name="wound_mm" id="wound_mm" value="{wound}"></label>{woe}<label>{along} <input name="wound_x_mm" id="wound_x_mm" value="{wx}"></label>{wxe}<label>{across} <input name="wound_y_mm" id="wound_y_mm" value="{wy}"></label>{wye}<small class="hint">from the site's usual wound place: {reach}; the preview shows where it lies</small></fieldset><fieldset><legend>Dressing</legend><label>Pattern <select name="pattern" id="pattern">{patterns}</select></label>{pae}<label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label><small class="hint">single: 1, parallel: 1–8, surround: 4</small>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Tape width (mm) <input name="strip_width_mm" id="strip_width_mm" value="{width}"></label>{we}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><button id="preview-plan" class="big">Preview the strips</button></div></div></form>"#,
+        r#"<h2>New redressing</h2><form method="get" action="/patients/{id}/preview" class="card run-form" id="run-form"><div class="cols"><div>{body}</div><div><fieldset><legend>Site</legend>{radios}{pe}</fieldset><fieldset><legend>Wound</legend><label>Size, widest (mm) <input name="wound_mm" id="wound_mm" value="{wound}"></label>{woe}<label><span id="wound_x_label">{along}</span> <input name="wound_x_mm" id="wound_x_mm" value="{wx}"></label>{wxe}<label><span id="wound_y_label">{across}</span> <input name="wound_y_mm" id="wound_y_mm" value="{wy}"></label>{wye}<small class="hint">from the site's usual wound place: <span id="wound_reach">{reach}</span>; the preview shows where it lies</small></fieldset><fieldset><legend>Dressing</legend><label>Pattern <select name="pattern" id="pattern">{patterns}</select></label>{pae}<label>Strips <input name="strips" id="strips" value="{strips}" inputmode="numeric"></label><small class="hint">single: 1, parallel: 1–8, surround: 4</small>{se}<label>Strip length (mm) <input name="strip_length_mm" id="strip_length_mm" value="{len}"></label>{le}<label>Tape width (mm) <input name="strip_width_mm" id="strip_width_mm" value="{width}"></label>{we}<label>Gauze pad side (mm) <input name="gauze_mm" id="gauze_mm" value="{gauze}"></label>{ge}<label>Space between strips (mm) <input name="spacing_mm" id="spacing_mm" value="{spacing}"></label>{spe}</fieldset><button id="preview-plan" class="big">Preview the strips</button></div></div></form><script>{FOLLOW_SITE}</script>"#,
         id = p.id,
         body = body_picture(catalog, &chosen),
         pe = e("procedure"),
@@ -183,6 +184,32 @@ pub fn patient(
     b.push_str("</table><script>document.querySelectorAll('.date').forEach(e=>e.textContent=new Date(e.dataset.t*1000).toLocaleString())</script>");
     b
 }
+
+/// The form's words and values for procedure `p`, by element id: what a site's radio
+/// puts in the form when it is chosen ([`FOLLOW_SITE`]).
+fn site_form(p: &Procedure) -> serde_json::Value {
+    let q = &p.parameters;
+    let [x, y] = wound_axes(p.site);
+    serde_json::json!({
+        "wound_x_label": axis_label(&x),
+        "wound_y_label": axis_label(&y),
+        "wound_reach": wound_reach(p.site, p.wound_range_mm),
+        "wound_mm": q.wound_mm.to_string(),
+        "wound_x_mm": q.wound_offset_mm.0.to_string(),
+        "wound_y_mm": q.wound_offset_mm.1.to_string(),
+        "pattern": q.pattern.key(),
+        "strips": q.strips.to_string(),
+        "strip_length_mm": q.strip_length_mm.to_string(),
+        "strip_width_mm": q.strip_width_mm.to_string(),
+        "gauze_mm": q.gauze_mm.to_string(),
+        "spacing_mm": q.spacing_mm.to_string(),
+    })
+}
+
+/// When another site is chosen, the form takes its procedure's words and values: the
+/// wound's axes say "along the sole", not "along the leg", and the hip's four strips
+/// replace the leg's two.
+const FOLLOW_SITE: &str = "document.querySelectorAll('input[name=procedure]').forEach(r=>r.addEventListener('change',()=>{for(const[k,v]of Object.entries(JSON.parse(r.dataset.siteForm))){const e=document.getElementById(k);if(!e)continue;if(e.tagName=='SPAN')e.textContent=v;else e.value=v;}}))";
 
 /// The pattern choices, `chosen` selected (as the form sent it, escaped).
 fn pattern_options(chosen: &str) -> String {

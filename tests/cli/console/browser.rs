@@ -193,7 +193,29 @@ async fn start_leg(c: &Client, id: &str, screens: bool) {
     type_into(c, "pseudonym", id).await;
     click(c, Locator::Id("add-patient")).await;
     wait_text(c, "h1", 10, |t| t.contains(id)).await;
+    // Another site on the body picture: the form takes its words and values, and back.
+    let value = async |id: &str| {
+        let e = c.find(Locator::Id(id)).await.expect("the field");
+        e.prop("value")
+            .await
+            .expect("its value")
+            .unwrap_or_default()
+    };
+    click(c, Locator::Css("#body .site[data-site=hip] circle")).await;
+    assert_eq!(
+        text(c, "#wound_x_label").await,
+        "Along the body (mm, + away from the robots)"
+    );
+    assert_eq!(value("strips").await, "4", "the hip's four strips");
     click(c, Locator::Css("#body .site[data-site=leg] circle")).await;
+    assert_eq!(
+        text(c, "#wound_x_label").await,
+        "Along the leg (mm, + towards the knee)"
+    );
+    assert_eq!(
+        (value("strips").await, value("pattern").await),
+        ("2".into(), "parallel".into())
+    );
     if screens {
         shot(c, "3-patient-and-new-run").await;
         // The form below the body picture: the wound, the dressing, the preview button.
